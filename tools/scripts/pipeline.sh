@@ -81,6 +81,16 @@ if have vins_slam; then
   done
 else skip scenarios "vins_slam not built"; fi
 
+echo "== virtual foot IMU and gait timelines for the report"
+# vins_infer on held-out gait sessions covering all four gaits (virtual vs real foot, Fig. 6) and on
+# the scenario sequences (the classifier's online gait; vins_slam does not write it).
+if have vins_infer && [ -f "$OUT/models/models.yaml" ]; then
+  step virtual_imu_sessions /usr/bin/python3 "$ROOT/tools/report/run_virtual_imu.py" --bin "$BIN" --run "$OUT" --sessions || true
+  if compgen -G "$OUT/scenes/*/*.h5" > /dev/null; then
+    step gait_timeline_scenes /usr/bin/python3 "$ROOT/tools/report/run_virtual_imu.py" --bin "$BIN" --run "$OUT" --scenes || true
+  fi
+else skip virtual_imu_sessions "vins_infer or $OUT/models/models.yaml missing"; fi
+
 echo "== report"
 step report /usr/bin/python3 "$ROOT/tools/report/vins_report.py" --run "$OUT" --out "$OUT/report"
 echo
