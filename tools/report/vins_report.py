@@ -676,7 +676,8 @@ def fig_map(rep, run, runs, scene, max_points=60000):
     allz = np.concatenate([m[1][:, 2] for m in maps])
     zlo, zhi = np.percentile(allz, 2), np.percentile(allz, 98)
     aspect = (hi[1] - lo[1]) / max(hi[0] - lo[0], 1e-6)
-    if aspect < 0.5:  # long and thin (the corridor): panels stacked, full width
+    stacked = aspect < 0.5
+    if stacked:  # long and thin (the corridor): panels stacked, full width
         fig, axes = plt.subplots(len(maps), 1, figsize=(9, len(maps) * (8 * aspect + 0.9)), squeeze=False)
         axes = axes[:, 0]
     else:
@@ -697,7 +698,8 @@ def fig_map(rep, run, runs, scene, max_points=60000):
         ax.set_title(f"{MODE_LABEL[mode]}" + (f"\n{out_pct:.0f} % of points outside this view" if out_pct >= 1 else ""),
                      fontsize=9)
         ax.set_xlabel("x m")
-        ax.set_ylabel("y m")
+        if stacked or ax is axes[0]:
+            ax.set_ylabel("y m")
     if truth is not None:
         axes[0].legend(fontsize=7, loc="upper left")
     fig.colorbar(sc, ax=list(axes), shrink=0.8, label="z m")
