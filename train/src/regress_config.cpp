@@ -22,6 +22,13 @@ std::string RegressConfig::Validate() const {
 std::string HugadbConfig::Validate() const {
   if (window < 2) return "hugadb.window = " + std::to_string(window) + " must be >= 2";
   if (stride < 1) return "hugadb.stride = " + std::to_string(stride) + " must be >= 1";
+  if (train_stride < 0)
+    return "hugadb.train_stride = " + std::to_string(train_stride) + " must be >= 0";
+  if (!left_mirror.empty()) {
+    if (left_mirror.size() != 6) return "hugadb.left_mirror must have 6 signs (acc xyz, gyro xyz)";
+    for (double v : left_mirror)
+      if (v != 1.0 && v != -1.0) return "hugadb.left_mirror: " + std::to_string(v) + " is not +-1";
+  }
   if (!(rate_hz > 0)) return "hugadb.rate_hz must be > 0";
   for (const auto& loc : {input, output})
     if (loc != "foot" && loc != "shin" && loc != "thigh")
@@ -67,6 +74,11 @@ RegressConfig LoadRegressConfig(const std::string& path, HugadbConfig* hugadb) {
     r.Read("max_windows", c.ridge_max_windows);
     r.Finish();
   }
+  if (root.Has("augment")) {  // absent: no augmentation (RegressTrainOptions default)
+    YamlMap a = root.Child("augment");
+    ReadImuAugmentConfig(a, c.train.augment);
+    a.Finish();
+  }
   {
     YamlMap s = root.Child("stance_detector");
     s.Read("window", c.stance_window);
@@ -76,6 +88,8 @@ RegressConfig LoadRegressConfig(const std::string& path, HugadbConfig* hugadb) {
     YamlMap h = root.Child("hugadb");
     h.Read("window", hugadb->window);
     h.Read("stride", hugadb->stride);
+    h.Read("train_stride", hugadb->train_stride);
+    h.Read("left_mirror", hugadb->left_mirror);
     h.Read("rate_hz", hugadb->rate_hz);
     h.Read("input", hugadb->input);
     h.Read("output", hugadb->output);

@@ -67,7 +67,8 @@ CsvTable ReadNumericCsv(const std::string& path) {
 }
 
 RegressWindows HugadbFileWindows(const CsvTable& table, const std::string& file,
-                                 const HugadbConfig& cfg, const std::string& side) {
+                                 const HugadbConfig& cfg, const std::string& side, int stride) {
+  VINS_CHECK(stride >= 1, "HuGaDB windows: stride must be >= 1");
   static const char* kSuffix[6] = {"acc_x", "acc_y", "acc_z", "gyro_x", "gyro_y", "gyro_z"};
   int in_col[6], out_col[6];
   for (int c = 0; c < 6; ++c) {
@@ -78,7 +79,10 @@ RegressWindows HugadbFileWindows(const CsvTable& table, const std::string& file,
   const int out_sat = table.Column(side + "_" + cfg.output + "_saturated", file);
   const int64_t n = static_cast<int64_t>(table.rows.size());
   const int64_t W = cfg.window;
-  const int64_t count = n >= W ? (n - W) / cfg.stride + 1 : 0;
+  const int64_t count = n >= W ? (n - W) / stride + 1 : 0;
+  float sign[6] = {1, 1, 1, 1, 1, 1};
+  if (side == "left" && !cfg.left_mirror.empty())
+    for (int c = 0; c < 6; ++c) sign[c] = static_cast<float>(cfg.left_mirror[static_cast<size_t>(c)]);
   RegressWindows r;
   r.X = torch::empty({count, W, 6});
   r.Y = torch::empty({count, W, 6});
@@ -88,15 +92,26 @@ RegressWindows HugadbFileWindows(const CsvTable& table, const std::string& file,
   uint8_t* V = r.valid.data_ptr<uint8_t>();
   for (int64_t w = 0; w < count; ++w) {
     for (int64_t i = 0; i < W; ++i) {
-      const auto& row = table.rows[static_cast<size_t>(w * cfg.stride + i)];
+      const auto& row = table.rows[static_cast<size_t>(w * stride + i)];
       for (int c = 0; c < 6; ++c) {
-        X[(w * W + i) * 6 + c] = static_cast<float>(row[static_cast<size_t>(in_col[c])]);
-        Y[(w * W + i) * 6 + c] = static_cast<float>(row[static_cast<size_t>(out_col[c])]);
+        X[(w * W + i) * 6 + c] = sign[c] * static_cast<float>(row[static_cast<size_t>(in_col[c])]);
+        Y[(w * W + i) * 6 + c] = sign[c] * static_cast<float>(row[static_cast<size_t>(out_col[c])]);
       }
       V[w * W + i] = row[static_cast<size_t>(in_sat)] == 0 && row[static_cast<size_t>(out_sat)] == 0;
     }
   }
   return r;
+}
+
+torch::Tensor HugadbSensorFrame(const torch::Tensor& windows, const torch::Tensor& left,
+                                const HugadbConfig& cfg) {
+  if (cfg.left_mirror.empty() || !left.defined()) return windows;
+  VINS_CHECK(windows.dim() == 3 && windows.size(2) == 6 && left.numel() == windows.size(0),
+             "HugadbSensorFrame: windows (N, W, 6) and N side flags");
+  std::vector<float> m(cfg.left_mirror.begin(), cfg.left_mirror.end());
+  const torch::Tensor signs = torch::tensor(m).view({1, 1, 6});
+  const torch::Tensor is_left = left.to(torch::kBool).view({-1, 1, 1});
+  return torch::where(is_left, windows * signs, windows);
 }
 
 HugadbSplits LoadHugadb(const std::string& dir, const HugadbConfig& cfg) {
@@ -111,13 +126,17 @@ HugadbSplits LoadHugadb(const std::string& dir, const HugadbConfig& cfg) {
       throw InputError(dir, "hugadb.val_files", "'" + v + "' is not in the folder");
   HugadbSplits s;
   std::vector<RegressWindows> tr, va, te;
+  std::vector<torch::Tensor> tr_l, va_l, te_l;
   for (const auto& f : files) {
     const std::string path = (fs::path(dir) / f).string();
     const CsvTable table = ReadNumericCsv(path);
     const bool is_test = f.find(cfg.test_marker) != std::string::npos;
     const bool is_val = std::find(cfg.val_files.begin(), cfg.val_files.end(), f) != cfg.val_files.end();
     for (const auto& side : cfg.sides) {
-      RegressWindows w = HugadbFileWindows(table, path, cfg, side);
+      RegressWindows w = HugadbFileWindows(table, path, cfg, side,
+                                           is_test || is_val ? cfg.stride : cfg.TrainStride());
+      (is_test ? te_l : is_val ? va_l : tr_l)
+          .push_back(torch::full({w.size()}, side == "left" ? 1 : 0, torch::kUInt8));
       (is_test ? te : is_val ? va : tr).push_back(std::move(w));
     }
     (is_test ? s.test_files : is_val ? s.val_files : s.train_files).push_back(f);
@@ -125,6 +144,12 @@ HugadbSplits LoadHugadb(const std::string& dir, const HugadbConfig& cfg) {
   s.train = RegressWindows::Cat(tr);
   s.val = RegressWindows::Cat(va);
   s.test = RegressWindows::Cat(te);
+  auto cat = [](const std::vector<torch::Tensor>& v) {
+    return v.empty() ? torch::empty({0}, torch::kUInt8) : torch::cat(v, 0);
+  };
+  s.train_left = cat(tr_l);
+  s.val_left = cat(va_l);
+  s.test_left = cat(te_l);
   if (s.train.size() == 0 || s.test.size() == 0)
     throw InputError(dir, "data", "no training or no test windows (test files contain '" +
                                       cfg.test_marker + "')");

@@ -32,6 +32,8 @@ std::string RegressTrainOptions::Validate() const {
   if (!(stance_gyro_rad_s > 0)) return bad("stance_gyro_rad_s", stance_gyro_rad_s, "must be > 0");
   if (max_train_seconds < 0) return bad("max_train_seconds", max_train_seconds, "must be >= 0");
   if (threads < 1) return bad("threads", threads, "must be >= 1");
+  const std::string a = augment.Validate();
+  if (!a.empty()) return "augment: " + a;
   return {};
 }
 
@@ -62,6 +64,31 @@ RegressWindows RegressWindows::Cat(const std::vector<RegressWindows>& parts) {
   r.Y = cat(&RegressWindows::Y);
   r.valid = cat(&RegressWindows::valid);
   r.contact = cat(&RegressWindows::contact);
+  return r;
+}
+
+RegressWindows AugmentRegressBatch(const RegressWindows& batch, const ImuAugmentConfig& a) {
+  if (a.probability <= 0 || batch.size() == 0) return batch;
+  torch::NoGradGuard ng;
+  RegressWindows r;
+  r.X = batch.X;
+  r.Y = batch.Y;
+  r.valid = batch.valid;
+  if (a.time_scale > 0) {
+    const int64_t B = batch.size();
+    const torch::Tensor on = torch::rand({B}) < a.probability;
+    const torch::Tensor s =
+        torch::where(on, 1.0 + (torch::rand({B}) * 2 - 1) * a.time_scale, torch::ones({B}));
+    r.X = TimeScaleWindows(batch.X.to(torch::kFloat32), s);
+    r.Y = TimeScaleWindows(batch.Y.to(torch::kFloat32), s);
+    if (batch.valid.defined())
+      r.valid = (TimeScaleWindows(batch.valid.to(torch::kFloat32).unsqueeze(2), s).squeeze(2) >
+                 1.0f - 1e-4f)
+                    .to(torch::kUInt8);
+  }
+  ImuAugmentConfig input_only = a;
+  input_only.time_scale = 0;
+  r.X = AugmentImuWindows(r.X, input_only);
   return r;
 }
 
@@ -264,7 +291,7 @@ RegressTrainResult TrainRegressor(models::ResNetGru& model, const RegressWindows
     for (int64_t s = 0; s < n; s += o.batch_size) {
       const int64_t e = std::min(n, s + o.batch_size);
       if (e - s < 2) continue;  // batch norm needs two windows
-      const RegressWindows b = train.Index(perm.slice(0, s, e));
+      const RegressWindows b = AugmentRegressBatch(train.Index(perm.slice(0, s, e)), o.augment);
       opt.zero_grad();
       torch::Tensor loss = RegressLoss(model, model->ForwardNormalized(model->NormalizeInput(b.X)),
                                        b.Y, b.valid, o);

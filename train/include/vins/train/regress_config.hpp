@@ -23,13 +23,21 @@ struct RegressConfig {
 /// HuGaDB thigh -> foot experiment (configs/hugadb.yaml, key `hugadb`).
 struct HugadbConfig {
   int window = 64;                      ///< [samples] (~1.1 s at 58.8 Hz)
-  int stride = 16;                      ///< [samples] between windows
+  int stride = 16;                      ///< [samples] between validation and test windows
+  int train_stride = 0;                 ///< [samples] between training windows (0: stride)
   double rate_hz = 58.8;                ///< [Hz] nominal (files carry no timestamps)
   std::string input = "thigh";          ///< body location fed to the model
   std::string output = "foot";          ///< body location predicted
   std::vector<std::string> sides{"right", "left"};  ///< both legs give sequences
   std::string test_marker = "-Test";    ///< files whose name contains it form the test split
   std::vector<std::string> val_files{"HuGaDB_v1_walking_17_00.csv", "HuGaDB_v1_walking_17_02.csv"};
+  /// Signs (acc xyz, gyro xyz) applied to both sensors of the left leg, so that both legs share
+  /// the right leg's frame (empty: none). The legs are mirror images across the sagittal plane:
+  /// with y lateral, a reflection flips y of a polar vector (acc) and x, z of an axial vector
+  /// (angular rate), i.e. [1, -1, 1, -1, 1, -1]. Metrics are computed back in the sensors' frames.
+  std::vector<double> left_mirror;
+
+  int TrainStride() const { return train_stride > 0 ? train_stride : stride; }
 
   std::string Validate() const;
 };

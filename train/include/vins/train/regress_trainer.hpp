@@ -17,6 +17,7 @@
 #include <string>
 
 #include "vins/models/resnet_gru.hpp"
+#include "vins/train/imu_augment.hpp"
 
 namespace vins::train {
 
@@ -32,6 +33,8 @@ struct RegressTrainOptions {
   double max_train_seconds = 0;   ///< wall-clock cap of the whole run (0: none); breaks determinism
   int threads = 1;                ///< intra-op threads
   int stop_after_epochs = 0;      ///< end this call after so many epochs, as a kill would (tests)
+  /// Training-batch augmentation (AugmentRegressBatch); default none, as before it existed.
+  ImuAugmentConfig augment = ImuAugmentConfig::None();
 
   std::string Validate() const;   ///< empty when valid
 };
@@ -60,6 +63,12 @@ struct RegressTrainResult {
   bool stopped_early = false;
   bool hit_time_cap = false;
 };
+
+/// Augmented copy of a training batch: time scaling (imu_augment.hpp) resamples torso, foot and
+/// the valid mask together (a resampled sample is valid only if both neighbours are), so the
+/// mapping stays paired; then noise, bias and a mounting rotation act on the torso input alone
+/// (the network learns not to depend on the exact sensor placement). contact is dropped.
+RegressWindows AugmentRegressBatch(const RegressWindows& batch, const ImuAugmentConfig& a);
 
 /// Loss of the header on raw windows (model output normalized inside).
 torch::Tensor RegressLoss(models::ResNetGru& model, const torch::Tensor& pred_norm,
