@@ -72,8 +72,10 @@ if have vins_slam; then
     for mode in lins lins+vins lins+foot; do
       run="$OUT/runs/$scene/${mode//+/_}"
       step "slam_${scene}_${mode//+/_}" "$BIN/vins_slam" --sequence "$seq" --config "$ROOT/configs/slam.yaml" \
-        --mode "$mode" --models "$OUT/models" --out "$run" --metrics "$run/slam.json" || continue
-      if have vins_eval; then
+        --mode "$mode" --models "$OUT/models" --out "$run" --metrics "$run/slam.json" || true
+      # A run that failed (e.g. LINS diverging in the court) still wrote its trajectory up to the
+      # failure; it is evaluated over that part, and slam.json says it failed.
+      if have vins_eval && [ -s "$run/trajectory.tum" ]; then
         step "eval_${scene}_${mode//+/_}" "$BIN/vins_eval" --estimate "$run/trajectory.tum" --truth "$run/truth.tum" \
           --scene "$cfg" --map "$run/map.pcd" --metrics "$run/eval.json" || true
       fi
