@@ -13,7 +13,8 @@ foot IMU and LINS with the real foot IMU both have a smaller relative error than
 report's index.html exists; a models folder whose manifest sha256 no longer matches an export
 makes vins_slam --mode lins+vins exit 2 naming the file, with no trajectory written.
 
-Runs in about 70 s of CPU on 2 cores. Skips when a step's executable is not built.
+About 60-80 s of CPU (one thread per step); 130-170 s wall measured beside other heavy jobs
+(load 6-10 on 2 cores). Skips when a step's executable is not built.
 Environment: VINS_BUILD_DIR, VINS_SOURCE_DIR (set by ctest); VINS_E2E_SEED (simulation seed,
 default 1; for checking the margins on other seeds by hand); VINS_E2E_KEEP=DIR keeps the outputs.
 """
@@ -37,10 +38,17 @@ EXES = ["vins_simulate", "vins_dataset", "vins_train_classifier", "vins_train_re
 MODES = ["lins", "lins+vins", "lins+foot"]
 LIDAR_RANGE_M = 100.0  # VLP-16 (SYSTEM.md): the corridor's end walls must stay beyond it
 
-# Bars, set with margin from the measured values (see the report of the commit that added this test).
-MIN_TEST_ACCURACY = 0.75       # chance: 0.25 (4 gaits)
-MIN_LINS_DEGENERATE = 0.5      # fraction of LINS scans flagged degenerate in the corridor
-MAX_FUSED_TO_LINS_RATIO = 0.85  # relative error of lins+vins / lins, lins+foot / lins
+# Bars, with margin over what was measured on simulation seeds 1-5 (seed 1 is the test's):
+#   classifier test accuracy    0.987 0.985 0.988 0.956 0.985
+#   LINS degenerate fraction    0.998 on every seed
+#   relative error lins         57.3  168.2 70.9  222.3 146.4 %
+#                  lins+vins    32.6  8.9   6.1   7.7   (diverged at the walk's start) %
+#                  lins+foot    5.7   5.8   6.7   2.0   3.7 %
+MIN_TEST_ACCURACY = 0.85          # chance: 0.25 (4 gaits)
+MIN_LINS_DEGENERATE = 0.9         # fraction of LINS scans flagged degenerate in the corridor
+MAX_VINS_TO_LINS = 0.85           # relative error lins+vins / lins (measured 0.57 on seed 1)
+MAX_FOOT_TO_LINS = 0.3            # relative error lins+foot / lins (measured 0.10 on seed 1)
+MAX_FOOT_RELATIVE_ERROR_PCT = 15  # lins+foot, the upper bound
 
 failures = []
 timings = []
@@ -191,13 +199,17 @@ def run_pipeline(out):
         lins_rel, lins_degenerate = results["lins"]
         check(lins_degenerate > MIN_LINS_DEGENERATE,
               f"corridor: LINS degenerate on {lins_degenerate:.3f} of the scans <= {MIN_LINS_DEGENERATE}")
-        for mode in ("lins+vins", "lins+foot"):
+        for mode, bar in (("lins+vins", MAX_VINS_TO_LINS), ("lins+foot", MAX_FOOT_TO_LINS)):
             if mode in results:
                 ratio = results[mode][0] / lins_rel if lins_rel > 0 else float("inf")
-                print(f"corridor {mode} / lins relative error: {ratio:.3f} (bar {MAX_FUSED_TO_LINS_RATIO})")
-                check(ratio < MAX_FUSED_TO_LINS_RATIO,
-                      f"corridor: {mode} relative error {results[mode][0]:.1f} % is not below "
-                      f"{MAX_FUSED_TO_LINS_RATIO} x LINS alone ({lins_rel:.1f} %)")
+                print(f"corridor {mode} / lins relative error: {ratio:.3f} (bar {bar})")
+                check(ratio < bar, f"corridor: {mode} relative error {results[mode][0]:.1f} % is not below "
+                                   f"{bar} x LINS alone ({lins_rel:.1f} %)")
+    for mode in MODES:
+        check(mode in results, f"corridor: no result for mode {mode}")
+    if "lins+foot" in results:
+        check(results["lins+foot"][0] < MAX_FOOT_RELATIVE_ERROR_PCT,
+              f"corridor: lins+foot relative error {results['lins+foot'][0]:.1f} % >= {MAX_FOOT_RELATIVE_ERROR_PCT} %")
 
     step("report", ["/usr/bin/python3", os.path.join(SRC, "tools/report/vins_report.py"), "--run", out,
                     "--out", os.path.join(out, "report")], logs)
