@@ -53,6 +53,7 @@ zupt:
       adaptive_margin_log10: 0.6
       min_threshold: 1.0e6            # below: always stance (still periods)
       max_threshold: 1.0e10           # above: never stance
+      min_stance_s: 0                 # [s] drop stance runs shorter than this (0: keep all)
     run: *shoe_adaptive
     uphill: *shoe_adaptive
     downhill: *shoe_adaptive

@@ -5,7 +5,22 @@
 #  - lever-arm ZUPT: in stance the calf rotates (1-2 rad/s), so the IMU moves at omega x l (~7 cm/s)
 #    while the contact point is still;
 #  - gyro bias from the still start (the simulated turn-on bias is ~1.7 deg/s);
-#  - gravity magnitude measured at alignment (scale/bias of the simulated accelerometer).
+#  - gravity magnitude measured at alignment (scale/bias of the simulated accelerometer);
+#  - min_stance_s: on the 15 deg uphill the SHOE statistic dips below the adaptive threshold
+#    for single 25 ms blocks in mid-swing (foot at ~1.5 m/s, near-constant velocity, little
+#    rotation); a ZUPT there is wrong by 1.5 m/s. A stance lasts > 0.2 s at these gaits, so runs
+#    under 50 ms (two SHOE blocks) are dropped. Route seeds 1-3: heading-free end error
+#    0.59/0.37/0.75 % -> 0.34/0.24/0.58 % (the heading drift, below, is unchanged).
+# Route end error over seeds (vins_simulate --seed N): 0.4-6 %, set by a heading drift of
+# -35..+41 deg over the 13 min route, not by this filter: the ICM-20948's scale-factor (0.5 %)
+# and cross-axis (0.67 %) gyro errors, drawn per seed, act on the calf's ~1 rad pitch per step
+# about an axis that is not quite horizontal; the tilt part of each step's error is corrected
+# at stance, its yaw part is not observable. A strapdown with the truth tilt imposed at every
+# stance sample drifts by the same angle (seed 1: 34.9 vs 35.1 deg here); with the gyro scale
+# and cross-axis errors of both triads off in the simulator: 1.4 deg, 0.49 % end error. Removing
+# the yaw error from the estimate leaves 0.2-0.6 % (tests/python/vins_route_test.py). Estimating
+# S_g online (9 more states) was tried: it absorbs the ~5 mm/s contact-model residual instead
+# (2.6 % pitch-axis scale on an error-free simulated IMU) and made every seed worse.
 rate_hz: 200
 rate_tolerance: 0.1
 nominal_dt: false
@@ -48,6 +63,7 @@ zupt:
       adaptive_margin_log10: 0.6
       min_threshold: 1.0e6
       max_threshold: 1.0e10
+      min_stance_s: 0.05        # [s] shorter stance runs are dropped (mid-swing SHOE dips)
     run: *shoe_adaptive
     uphill: *shoe_adaptive
     downhill: *shoe_adaptive

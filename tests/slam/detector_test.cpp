@@ -93,6 +93,51 @@ TEST(DetectStance, GaitLabelsSwitchParameters) {
   EXPECT_EQ(d.threshold[300], 1e300);
 }
 
+// Mid-swing the foot can move at nearly constant velocity with little rotation (the simulated
+// 15 deg uphill walk: ~1.5 m/s); the IMU then reads as if still for one SHOE block. Such a dip
+// is no stance: min_stance_s drops runs shorter than a stance can last, and keeps the real ones.
+TEST(DetectStance, MinStanceDurationDropsMidSwingDips) {
+  SyntheticFootConfig sc;
+  sc.strides = 6;
+  SyntheticFoot s = MakeSyntheticFoot(sc);
+  // A 6-sample "constant velocity" moment in the middle of each swing (after the still start).
+  std::vector<Eigen::Index> dips;
+  for (Eigen::Index k = 1; k < s.imu.size(); ++k) {
+    const auto i = static_cast<size_t>(k);
+    if (s.stance[i - 1] && !s.stance[i] && s.imu.t[k] > sc.still_s) {
+      Eigen::Index e = k;
+      while (e < s.imu.size() && !s.stance[static_cast<size_t>(e)]) ++e;
+      dips.push_back((k + e) / 2);
+    }
+  }
+  ASSERT_GE(dips.size(), 4u);
+  for (Eigen::Index m : dips)
+    for (Eigen::Index k = m - 3; k < m + 3; ++k) {
+      s.imu.acc.row(k) = s.imu.acc.row(0);  // gravity only, as at the still start
+      s.imu.gyro.row(k).setZero();
+    }
+  DetectorConfig c;
+  DetectorParams p;
+  p.sigma_a_mps2 = 0.01;
+  p.sigma_w_radps = 0.01;
+  p.g_mps2 = s.imu.acc.row(0).norm();
+  p.threshold = 1e3;
+  c.per_gait[Gait::kWalk] = p;
+  const StanceDetection plain = DetectStance(s.imu, {}, c, 200, "synthetic");
+  c.per_gait[Gait::kWalk].min_stance_s = 0.05;
+  const StanceDetection filtered = DetectStance(s.imu, {}, c, 200, "synthetic");
+  int fired = 0;
+  for (Eigen::Index m : dips) {
+    fired += plain.stance[static_cast<size_t>(m)];
+    EXPECT_EQ(filtered.stance[static_cast<size_t>(m)], 0) << "dip at sample " << m;
+  }
+  EXPECT_GE(fired, static_cast<int>(dips.size()) - 1);  // the dips do fool the plain detector
+  const double f1_plain = ScoreDetection(plain.stance, s.stance).f1;
+  const double f1_filtered = ScoreDetection(filtered.stance, s.stance).f1;
+  EXPECT_GT(f1_filtered, f1_plain);
+  EXPECT_GT(f1_filtered, 0.9);
+}
+
 TEST(GaitPerSample, FollowsEvents) {
   Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(10, 0.0, 9.0);
   const auto g = GaitPerSample(t, {2.0, 5.5}, {Gait::kRun, Gait::kUphill});

@@ -27,6 +27,7 @@ DetectorParams ParseDetector(YamlMap m) {
   m.Read("adaptive_margin_log10", p.adaptive_margin_log10);
   m.Read("min_threshold", p.min_threshold);
   m.Read("max_threshold", p.max_threshold);
+  m.Read("min_stance_s", p.min_stance_s);
   m.Finish();
   const std::string e = p.IsValid();
   if (!e.empty()) m.Fail("detector", e);

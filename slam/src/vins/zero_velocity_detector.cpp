@@ -12,6 +12,7 @@ std::string DetectorParams::IsValid() const {
   if (window < 1) return "window must be >= 1 sample, got " + std::to_string(window);
   if (kind == DetectorKind::kShoe && (!(sigma_a_mps2 > 0) || !(sigma_w_radps > 0) || !(g_mps2 > 0)))
     return "SHOE sigma_a, sigma_w and g must be > 0";
+  if (!(min_stance_s >= 0)) return "min_stance_s must be >= 0";
   if (mode == ThresholdMode::kFixed && !(threshold > 0))
     return "threshold must be > 0, got " + std::to_string(threshold);
   if (mode == ThresholdMode::kAdaptive) {
@@ -170,6 +171,19 @@ StanceDetection DetectStance(const ImuStream& imu, const std::vector<Gait>& gait
       out.threshold[k] = gamma[k];
       out.stance[static_cast<size_t>(k)] = T[k] < gamma[k] ? 1 : 0;
     }
+  }
+  // Drop stance runs shorter than the minimum of the gait they start in.
+  bool any_min = false;
+  for (Gait g : present) any_min = any_min || config.per_gait.at(g).min_stance_s > 0;
+  for (Eigen::Index b = 0; any_min && b < n;) {
+    if (!out.stance[static_cast<size_t>(b)]) { ++b; continue; }
+    Eigen::Index e = b;
+    while (e < n && out.stance[static_cast<size_t>(e)]) ++e;
+    const Gait gb = gait.empty() ? config.default_gait : gait[static_cast<size_t>(b)];
+    const double min_s = config.per_gait.at(gb).min_stance_s;
+    if (min_s > 0 && static_cast<double>(e - b) < min_s * rate_hz)
+      std::fill(out.stance.begin() + b, out.stance.begin() + e, std::uint8_t{0});
+    b = e;
   }
   return out;
 }

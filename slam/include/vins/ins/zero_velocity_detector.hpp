@@ -44,6 +44,10 @@ struct DetectorParams {
   double adaptive_margin_log10 = 0.6;  ///< [decades] gamma = floor * 10^margin
   double min_threshold = 0;        ///< clamp of the adaptive gamma (statistic units)
   double max_threshold = 1e300;
+  /// [s] stance runs shorter than this are dropped (0: keep all). A foot's stance lasts
+  /// > 0.1 s at any gait; a shorter run is the SHOE statistic dipping in mid-swing, where the
+  /// foot moves at ~constant velocity with little rotation (seen at 1.5 m/s on 15 deg slopes).
+  double min_stance_s = 0;
   std::string IsValid() const;     ///< empty when valid, else what is wrong
 };
 
