@@ -39,6 +39,7 @@ lins:
     angle_deg: 10
     global_voxel_m: 0.1          # [m] global map (map.pcd) resolution
     global_max_range_m: 40       # [m] returns beyond this stay out of the global map
+    global_resident_m: 60        # [m] map blocks farther than this wait in a temp file (flat memory); 0: all in RAM
   degeneracy:
     criterion: eq2               # eq2 (seed 000 eq. 1-2) or zhang (ICRA 2016)
     eq2_ratio_threshold: 0.15    # lambda_min(F F^T) below this fraction of lambda_max: degenerate

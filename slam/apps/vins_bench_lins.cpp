@@ -6,6 +6,9 @@
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "vins/common/atomic_file.hpp"
 #include "vins/common/cli.hpp"
@@ -28,6 +31,16 @@ double RssMb(const char* key) {
   return 0;
 }
 
+/// Heap bytes in use [MB] as the allocator sees them (live data, not fragmentation); -1 unknown.
+double HeapInUseMb() {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+  const struct mallinfo2 mi = mallinfo2();
+  return static_cast<double>(mi.uordblks + mi.hblkhd) / (1024.0 * 1024.0);
+#else
+  return -1;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -35,10 +48,12 @@ int main(int argc, char** argv) {
     CLI::App app{"LINS per-scan time and memory over a long streamed simulated run (JSON)"};
     std::string scenario, cfg_path, out;
     double minutes = 5;
+    int trace_every = 100;
     app.add_option("--scenario", scenario, "LiDAR scenario YAML (its route is looped)")->required();
     app.add_option("--config", cfg_path, "SLAM config (section lins)")->required();
     app.add_option("--minutes", minutes, "walking time to simulate [min]");
     app.add_option("--out", out, "JSON output")->required();
+    app.add_option("--trace-every", trace_every, "scans between RSS samples of rss_trace")->check(CLI::PositiveNumber);
     VINS_PARSE_CLI(app, argc, argv);
     if (!(minutes > 0 && minutes <= 120)) throw vins::InputError("--minutes", std::to_string(minutes), "must be in (0, 120]");
     vins::lidar_sim::Scene scene;
@@ -60,6 +75,16 @@ int main(int argc, char** argv) {
     const vins::Recording rec = vins::sim::SimulateSession(sc.sim, session);
     const vins::sim::Trajectory traj = vins::sim::BuildSessionTrajectory(sc.sim, session);
     const double rss_after_imu = RssMb("VmRSS:");
+    // The IMU simulation above has its own transient peak; reset the high-water mark (Linux
+    // clear_refs "5") so the streamed part's peak, LINS', is measured on its own.
+    const double peak_before_stream = RssMb("VmHWM:");
+    bool hwm_reset = false;
+    {
+      std::ofstream cr("/proc/self/clear_refs");
+      cr << "5";
+      cr.flush();
+      hwm_reset = static_cast<bool>(cr) && RssMb("VmHWM:") <= RssMb("VmRSS:") + 1.0;
+    }
     vins::log::Info("vins_bench_lins: " + std::to_string(traj.distance()) + " m, " +
                     std::to_string(traj.duration()) + " s simulated IMU; streaming sweeps");
     vins::lins::LinsOdometry lins(cfg);
@@ -76,6 +101,11 @@ int main(int argc, char** argv) {
     std::vector<double> ms;
     nlohmann::json rss_trace = nlohmann::json::array();
     vins::eval::Trajectory est, truth;
+    // The bench's own per-scan records, allocated up front so the heap trace shows LINS' growth.
+    const std::size_t expected_scans = static_cast<std::size_t>(traj.duration() / sweep) + 1;
+    ms.reserve(expected_scans);
+    est.reserve(expected_scans);
+    truth.reserve(expected_scans);
     Eigen::Index k = 0;
     double sim_s = 0;
     int degenerate = 0;
@@ -100,8 +130,15 @@ int main(int argc, char** argv) {
       if (rec.torso.t[k - 1] < raw.t0 + sweep) break;  // the IMU ends first
       const vins::lins::ScanResult r = lins.ProcessScan(raw);
       if (lins.status() == vins::lins::LinsStatus::kFailed) break;
-      if (i % 600 == 0)
-        rss_trace.push_back({{"t_s", tau0}, {"rss_mb", RssMb("VmRSS:")}, {"global_map_points", lins.global_map_size()}});
+      if (i % trace_every == 0)
+        rss_trace.push_back({{"t_s", tau0},
+                             {"rss_mb", RssMb("VmRSS:")},
+                             {"heap_in_use_mb", HeapInUseMb()},
+                             {"global_map_points", lins.global_map_size()},
+                             {"global_map_resident_mb", lins.global_map().resident_bytes() / (1024.0 * 1024.0)},
+                             {"global_map_spill_mb", lins.global_map().spill_bytes() / (1024.0 * 1024.0)},
+                             {"local_map_keyframes", lins.local_map().keyframes()},
+                             {"local_map_points", lins.local_map().edges().size() + lins.local_map().planars().size()}});
       if (!r.has_pose) continue;
       ms.push_back(r.ms);
       degenerate += r.degeneracy.degenerate;
@@ -128,12 +165,28 @@ int main(int argc, char** argv) {
     j["scan_ms_p95"] = sorted.empty() ? 0 : sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
     j["scan_ms_max"] = sorted.empty() ? 0 : sorted.back();
     j["degenerate_fraction"] = ms.empty() ? 0 : static_cast<double>(degenerate) / ms.size();
-    j["peak_rss_mb"] = RssMb("VmHWM:");
+    j["peak_rss_mb"] = std::max(peak_before_stream, RssMb("VmHWM:"));  // whole process
+    j["peak_rss_setup_mb"] = peak_before_stream;                         // scene + IMU simulation
+    if (hwm_reset) j["peak_rss_streaming_mb"] = RssMb("VmHWM:");       // while LINS runs
     j["rss_start_mb"] = rss0;
     j["rss_after_imu_sim_mb"] = rss_after_imu;
     j["rss_trace"] = rss_trace;
+    // RSS at 25/50/75/100 % of the run (nearest trace sample at or before), for the note.
+    nlohmann::json quart = nlohmann::json::object();
+    if (!rss_trace.empty()) {
+      const double t_last = rss_trace.back()["t_s"].get<double>();
+      for (int q : {25, 50, 75, 100}) {
+        const double tq = t_last * q / 100.0;
+        nlohmann::json best = rss_trace.front();
+        for (const auto& e : rss_trace)
+          if (e["t_s"].get<double>() <= tq + 1e-9) best = e;
+        quart[std::to_string(q)] = {{"t_s", best["t_s"]}, {"rss_mb", best["rss_mb"]}, {"heap_in_use_mb", best["heap_in_use_mb"]}};
+      }
+    }
+    j["rss_at_pct"] = quart;
     j["lidar_sim_scans_per_s"] = ms.size() / std::max(1e-9, sim_s);
     j["global_map_points"] = lins.global_map_size();
+    j["rss_end_mb"] = RssMb("VmRSS:");
     if (est.size() > 2) {
       const vins::eval::EvalResult e = vins::eval::Evaluate(est, truth);
       j["distance_m"] = e.distance_m;

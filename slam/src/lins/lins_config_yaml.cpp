@@ -92,6 +92,7 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     k.Read("angle_deg", c.keyframe.angle_deg);
     k.Read("global_voxel_m", c.keyframe.global_voxel_m);
     k.Read("global_max_range_m", c.keyframe.global_max_range_m);
+    k.Read("global_resident_m", c.keyframe.global_resident_m);
     k.Finish();
   }
   {

@@ -40,6 +40,9 @@ std::string KeyframeConfig::Validate() const {
   if (!(dist_m > 0) || !(angle_deg > 0)) return "keyframe.dist_m/angle_deg: must be > 0";
   if (!(global_voxel_m > 0)) return "keyframe.global_voxel_m: must be > 0";
   if (!(global_max_range_m > 0)) return "keyframe.global_max_range_m: must be > 0";
+  // A block within range of the returns is written to often: it must stay resident.
+  if (!(global_resident_m == 0 || global_resident_m >= global_max_range_m))
+    return "keyframe.global_resident_m: must be 0 (all in memory) or >= global_max_range_m";
   return "";
 }
 std::string FailureConfig::Validate() const {
@@ -58,10 +61,18 @@ std::string LinsConfig::Validate() const {
   return "";
 }
 
-LinsOdometry::LinsOdometry(const LinsConfig& cfg) : cfg_(cfg), map_(cfg.local_map) {
+namespace {
+GlobalVoxelMapConfig GlobalConfig(const LinsConfig& cfg) {
   const std::string e = cfg.Validate();
   VINS_CHECK(e.empty(), e);
+  GlobalVoxelMapConfig g;
+  g.voxel_m = cfg.keyframe.global_voxel_m;
+  g.resident_m = cfg.keyframe.global_resident_m;
+  return g;
 }
+}  // namespace
+
+LinsOdometry::LinsOdometry(const LinsConfig& cfg) : cfg_(cfg), map_(cfg.local_map), global_(GlobalConfig(cfg)) {}
 LinsOdometry::~LinsOdometry() = default;
 
 void LinsOdometry::AddImu(const ImuSample& s) {
@@ -342,27 +353,19 @@ void LinsOdometry::AddToMaps(const FeatureSet& f, const std::vector<std::vector<
   for (const auto& q : f.edge_b) e.push_back(x_.R_w_b * q + x_.p_w);
   for (const auto& q : f.planar_b) p.push_back(x_.R_w_b * q + x_.p_w);
   map_.AddKeyframe(std::move(e), std::move(p));
-  const double inv = 1.0 / cfg_.keyframe.global_voxel_m;
-  auto key = [](const Eigen::Vector3d& w, double iv) {
-    const std::int64_t kx = static_cast<std::int64_t>(std::floor(w.x() * iv)) & 0x1FFFFF;
-    const std::int64_t ky = static_cast<std::int64_t>(std::floor(w.y() * iv)) & 0x1FFFFF;
-    const std::int64_t kz = static_cast<std::int64_t>(std::floor(w.z() * iv)) & 0x1FFFFF;
-    return (kx << 42) | (ky << 21) | kz;
-  };
   for (const auto& ring : rings)
     for (const auto& sp : ring) {
       if (sp.range < cfg_.features.min_range_m || sp.range > cfg_.keyframe.global_max_range_m) continue;
-      const Eigen::Vector3d w = x_.R_w_b * sp.p_b.cast<double>() + x_.p_w;
-      global_points_ += global_[key(w, 0.1)].emplace(key(w, inv), w.cast<float>()).second ? 1 : 0;
+      global_.Insert(x_.R_w_b * sp.p_b.cast<double>() + x_.p_w);
     }
+  global_.SpillFar(x_.p_w);
   T_w_last_kf_ = x_.T_w_b();
 }
 
 std::vector<Eigen::Vector3f> LinsOdometry::GlobalMap() const {
   std::vector<Eigen::Vector3f> out;
-  out.reserve(global_points_);
-  for (const auto& block : global_)
-    for (const auto& kv : block.second) out.push_back(kv.second);
+  out.reserve(global_.size());
+  global_.ForEach([&](const Eigen::Vector3f& p) { out.push_back(p); });
   return out;
 }
 

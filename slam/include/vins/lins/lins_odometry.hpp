@@ -10,11 +10,11 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "vins/lins/degeneracy.hpp"
 #include "vins/lins/features.hpp"
+#include "vins/lins/global_map.hpp"
 #include "vins/lins/local_map.hpp"
 #include "vins/lins/nav_state.hpp"
 
@@ -65,6 +65,9 @@ struct KeyframeConfig {
   double angle_deg = 10.0;   ///< [deg] ... or this much rotation
   double global_voxel_m = 0.1;  ///< [m] global map resolution
   double global_max_range_m = 40;  ///< [m] farther (sparser, noisier) returns stay out of the global map
+  /// [m] global-map blocks farther than this from the torso leave memory (a temporary file)
+  /// until revisited, so memory stays flat on long runs; 0 keeps the whole map in memory.
+  double global_resident_m = 60;
   std::string Validate() const;
 };
 
@@ -145,7 +148,8 @@ class LinsOdometry {
   const StateCov& covariance() const { return P_; }
   const LocalMap& local_map() const { return map_; }
   std::vector<Eigen::Vector3f> GlobalMap() const;
-  std::size_t global_map_size() const { return global_points_; }
+  const GlobalVoxelMap& global_map() const { return global_; }
+  std::size_t global_map_size() const { return global_.size(); }
 
  private:
   struct ImuPose { double t; Eigen::Matrix3d R; Eigen::Vector3d p, v, a_w, w_b; };
@@ -164,9 +168,8 @@ class LinsOdometry {
   StateCov P_ = StateCov::Identity();
   std::vector<ImuSample> imu_;  ///< buffer (consumed up to the state time)
   LocalMap map_;
-  /// Global map: 10 m blocks, each a voxel hash (bounded rehash cost as the map grows).
-  std::unordered_map<std::int64_t, std::unordered_map<std::int64_t, Eigen::Vector3f>> global_;
-  std::size_t global_points_ = 0;
+  /// Global map: 10 m voxel blocks; the far ones wait in a spill file (flat memory).
+  GlobalVoxelMap global_;
   Eigen::Isometry3d T_w_last_kf_ = Eigen::Isometry3d::Identity();
   int bad_scans_ = 0;
   double last_scan_t0_ = -1e300;

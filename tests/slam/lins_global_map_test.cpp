@@ -1,0 +1,147 @@
+// The retained state of LINS is bounded on long runs: the local map holds a fixed window of
+// keyframes, and the global voxel map keeps only the blocks near the robot in memory while its
+// content stays exactly that of an all-in-memory voxel map (issue 6: memory flat once the local
+// map is full).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <tuple>
+
+#include "vins/lins/global_map.hpp"
+#include "vins/lins/lins_odometry.hpp"
+#include "vins/lins/local_map.hpp"
+
+namespace vins::lins {
+namespace {
+
+/// A "scan" around the robot at (x, y): ground points and a wall band, sampled at random, so
+/// repeated visits keep filling voxels (as real sparse returns do).
+std::vector<Eigen::Vector3d> Scan(double x, double y, std::mt19937_64& rng, int n = 3000, double range = 25) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = M_PI * u(rng), r = range * std::sqrt(0.5 * (u(rng) + 1));
+    if (i % 3 == 0)
+      pts.emplace_back(x + r * std::cos(a), 8.0 + 0.01 * u(rng), 1.5 + 1.5 * u(rng));  // wall y = 8
+    else
+      pts.emplace_back(x + r * std::cos(a), y + r * std::sin(a), -0.4 + 0.01 * u(rng));  // ground
+  }
+  return pts;
+}
+
+std::vector<std::tuple<float, float, float>> Sorted(const GlobalVoxelMap& m) {
+  std::vector<std::tuple<float, float, float>> out;
+  m.ForEach([&](const Eigen::Vector3f& p) { out.emplace_back(p.x(), p.y(), p.z()); });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(LinsGlobalMap, SpilledMapHasExactlyTheContentOfTheInMemoryMap) {
+  // Out and back along a 300 m line, twice: blocks leave memory and are read back on return.
+  GlobalVoxelMapConfig all_cfg, spill_cfg;
+  all_cfg.resident_m = 0;
+  spill_cfg.resident_m = 30;
+  GlobalVoxelMap all(all_cfg), spill(spill_cfg);
+  std::mt19937_64 rng(7);
+  int spilled = 0, added_all = 0, added_spill = 0;
+  for (int lap = 0; lap < 2; ++lap)
+    for (int i = 0; i <= 300; i += 2) {
+      const double x = (lap % 2 == 0) ? i : 300 - i;
+      for (const auto& p : Scan(x, 0, rng)) {
+        added_all += all.Insert(p);
+        added_spill += spill.Insert(p);
+      }
+      spilled += spill.SpillFar(Eigen::Vector3d(x, 0, 0));
+      EXPECT_EQ(all.SpillFar(Eigen::Vector3d(x, 0, 0)), 0);
+    }
+  EXPECT_GT(spilled, 50);
+  EXPECT_GT(spill.spilled_blocks(), 20u);
+  EXPECT_GT(spill.spill_bytes(), 0u);
+  EXPECT_EQ(added_all, added_spill);  // reloaded blocks reject the voxels seen before
+  EXPECT_EQ(all.size(), spill.size());
+  const auto a = Sorted(all), s = Sorted(spill);
+  ASSERT_EQ(a.size(), all.size());
+  EXPECT_TRUE(a == s);
+  EXPECT_EQ(std::adjacent_find(s.begin(), s.end()), s.end());  // every point once
+}
+
+TEST(LinsGlobalMap, ResidentMemoryStaysFlatWhileTheMapGrows) {
+  GlobalVoxelMapConfig cfg;
+  cfg.resident_m = 30;
+  GlobalVoxelMap m(cfg);
+  std::mt19937_64 rng(3);
+  // Early: x in [50, 100] (several block widths, so every alignment to the block grid).
+  std::size_t max_bytes_early = 0, max_bytes_late = 0, points_at_100 = 0;
+  for (int x = 0; x <= 1000; ++x) {
+    for (const auto& p : Scan(x, 0, rng, 1500)) m.Insert(p);
+    m.SpillFar(Eigen::Vector3d(x, 0, 0));
+    if (x >= 50 && x <= 100) max_bytes_early = std::max(max_bytes_early, m.resident_bytes());
+    if (x == 100) points_at_100 = m.size();
+    if (x > 100) max_bytes_late = std::max(max_bytes_late, m.resident_bytes());
+  }
+  // Ten times the distance, about ten times the map, and the same resident memory: the blocks
+  // within resident_m of the robot (fixed size each) and one batch of points.
+  EXPECT_GT(m.size(), 8 * points_at_100);
+  EXPECT_LE(max_bytes_late, max_bytes_early + 2 * 32768);
+  EXPECT_GT(max_bytes_early, 0u);
+  EXPECT_GT(m.spill_bytes(), 12 * m.size() / 2);  // most points are in the file
+  // All in memory, the same run keeps growing.
+  GlobalVoxelMapConfig all_cfg;
+  all_cfg.resident_m = 0;
+  GlobalVoxelMap all(all_cfg);
+  std::mt19937_64 rng2(3);
+  for (int x = 0; x <= 1000; ++x) {
+    for (const auto& p : Scan(x, 0, rng2, 1500)) all.Insert(p);
+    all.SpillFar(Eigen::Vector3d(x, 0, 0));
+  }
+  EXPECT_EQ(all.size(), m.size());
+  EXPECT_EQ(all.spill_bytes(), 0u);
+  EXPECT_GT(all.resident_bytes(), 5 * max_bytes_late);
+}
+
+TEST(LinsGlobalMap, ConfigIsValidated) {
+  GlobalVoxelMapConfig c;
+  EXPECT_EQ(c.Validate(), "");
+  c.resident_m = -1;
+  EXPECT_NE(c.Validate().find("resident_m"), std::string::npos);
+  c.resident_m = 0;
+  c.voxel_m = 0;
+  EXPECT_NE(c.Validate().find("voxel_m"), std::string::npos);
+}
+
+TEST(LinsGlobalMap, ResidentRadiusMustCoverTheGlobalMapRange) {
+  LinsConfig c;
+  c.keyframe.global_max_range_m = 40;
+  c.keyframe.global_resident_m = 30;  // blocks still being written to would leave memory
+  EXPECT_NE(c.Validate().find("global_resident_m"), std::string::npos);
+  c.keyframe.global_resident_m = 0;
+  EXPECT_EQ(c.Validate(), "");
+  c.keyframe.global_resident_m = 40;
+  EXPECT_EQ(c.Validate(), "");
+}
+
+TEST(LinsLocalMap, KeyframeWindowAndPointCountStayConstant) {
+  LocalMapConfig cfg;
+  cfg.window_keyframes = 10;
+  LocalMap map(cfg);
+  std::mt19937_64 rng(11);
+  std::size_t full_size = 0;
+  for (int k = 0; k < 200; ++k) {
+    // The robot walks on; each keyframe sees a fresh patch 1 m further.
+    std::vector<Eigen::Vector3d> edge, planar;
+    for (const auto& p : Scan(k, 0, rng, 600, 10)) (planar.size() < 400 ? planar : edge).push_back(p);
+    map.AddKeyframe(edge, planar);
+    EXPECT_EQ(map.keyframes(), static_cast<std::size_t>(std::min(k + 1, cfg.window_keyframes)));
+    const std::size_t n = map.edges().size() + map.planars().size();
+    if (k == 2 * cfg.window_keyframes) full_size = n;
+    if (k > 2 * cfg.window_keyframes) {
+      EXPECT_LT(n, 1.2 * full_size) << "keyframe " << k;
+    }
+  }
+  EXPECT_GT(full_size, 0u);
+}
+
+}  // namespace
+}  // namespace vins::lins
