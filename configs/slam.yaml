@@ -74,3 +74,4 @@ fusion:
     max_stride_age_s: 2.0            # [s] newest usable stride at most this old (after the latency)
     window_s: 2.0                    # [s] strides ending within this window: distance / time
     max_stride_s: 3.0
+    huber_k: 3.0                     # robust (Huber IRLS) weight of a row beyond 3 sigma; 0: off

@@ -184,5 +184,29 @@ TEST(VinsVelocityConstraint, AnInformationUpdateFixesTheDegenerateVelocityOnly) 
   EXPECT_NEAR(v_post.y(), 0.02, 1e-9);
 }
 
+TEST(VinsVelocityConstraint, HuberWeightSoftensOnlyOutlyingStrides) {
+  StrideVelocityTrack track(Strides(1.0, 0.5, 20));
+  VelocityConstraintConfig cfg;
+  cfg.huber_k = 3.0;
+  VinsVelocityConstraint c(cfg, &track);
+  c.BeginScan(true);
+  const double var = cfg.sigma_abs_mps * cfg.sigma_abs_mps + (cfg.sigma_rel * 1.0) * (cfg.sigma_rel * 1.0);
+  const double gate = cfg.huber_k * std::sqrt(var);
+  lins::NavState x;
+  x.t = 4.0;
+  lins::LinearizedMeasurement m;
+  x.v_w = Eigen::Vector3d(1.0 + 0.5 * gate, 0, 0);  // inlier: plain variance
+  ASSERT_TRUE(c.Linearize(x, CorridorDegeneracy(Eigen::Vector3d::UnitX()), m));
+  EXPECT_NEAR(m.R(0, 0), var, 1e-12);
+  x.v_w = Eigen::Vector3d(1.0 + 4.0 * gate, 0, 0);  // outlier: variance * |r| / gate
+  ASSERT_TRUE(c.Linearize(x, CorridorDegeneracy(Eigen::Vector3d::UnitX()), m));
+  EXPECT_NEAR(m.R(0, 0), var * 4.0, 1e-9);
+  cfg.huber_k = 0;  // off: plain variance for any residual
+  VinsVelocityConstraint off(cfg, &track);
+  off.BeginScan(true);
+  ASSERT_TRUE(off.Linearize(x, CorridorDegeneracy(Eigen::Vector3d::UnitX()), m));
+  EXPECT_NEAR(m.R(0, 0), var, 1e-12);
+}
+
 }  // namespace
 }  // namespace vins::fusion

@@ -30,6 +30,7 @@ FusionConfig ParseFusionConfig(YamlMap& fusion) {
   k.Read("latency_s", c.constraint.latency_s);
   k.Read("window_s", c.constraint.window_s);
   k.Read("max_stride_s", c.constraint.max_stride_s);
+  k.Read("huber_k", c.constraint.huber_k);
   k.Finish();
   const std::filesystem::path dir = std::filesystem::path(fusion.file()).parent_path();
   auto resolve = [&](const std::string& key, std::string& value) {

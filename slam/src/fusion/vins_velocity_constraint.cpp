@@ -14,6 +14,7 @@ std::string VelocityConstraintConfig::Validate() const {
   if (!(latency_s >= 0)) return "fusion.latency_s must be >= 0";
   if (!(window_s >= 0)) return "fusion.window_s must be >= 0";
   if (!(max_stride_s > 0)) return "fusion.max_stride_s must be > 0";
+  if (!(huber_k >= 0)) return "fusion.huber_k must be >= 0 (0: off)";
   return "";
 }
 
@@ -74,6 +75,9 @@ bool VinsVelocityConstraint::Linearize(const lins::NavState& x,
     const Eigen::Vector3d u = U.col(i);
     out.H.block<1, 3>(i, lins::kIdxVel) = u.transpose();
     out.r[i] = u.dot(x.v_w) - u.dot(v_meas);
+    // Huber IRLS weight (header): variance * |r| / (k sigma) beyond k sigma.
+    const double gate = cfg_.huber_k * std::sqrt(var);
+    if (cfg_.huber_k > 0 && std::abs(out.r[i]) > gate) out.R(i, i) = var * std::abs(out.r[i]) / gate;
   }
   used_rows_ = k;
   last_speed_ = speed;

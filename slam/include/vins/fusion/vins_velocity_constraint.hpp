@@ -32,6 +32,10 @@ struct VelocityConstraintConfig {
   double max_stride_age_s = 2.0;   ///< [s] a stride older than this (after the latency) is not used
   double window_s = 2.0;           ///< [s] strides ending within this window are averaged
   double max_stride_s = 3.0;       ///< [s] longer "strides" (standing still) are skipped
+  /// Huber robust weighting of each row (0: off): a residual beyond huber_k standard deviations
+  /// gets its variance scaled by |r| / (huber_k sigma), i.e. the Huber loss's IRLS weight, so a
+  /// bogus stride (missed stance, virtual-IMU glitch) pulls LINS linearly, not quadratically.
+  double huber_k = 3.0;
   std::string Validate() const;
 };
 
