@@ -1,5 +1,7 @@
 # ResNet-GRU virtual foot IMU, one model per gait (vins_train_regressor). Seed 000 §3.2.1.
-# Sized for a shared 2-core CPU: ~30k parameters, GRU over W/downsample steps.
+# Sized for a 2-core CPU: ~30k parameters, GRU over W/downsample steps. One intra-op thread:
+# on a shared machine two threads were 20-50x slower (OpenMP spin-waiting under
+# oversubscription): a pooled epoch took ~100 s with 2 threads and ~5 s with 1 at load ~7.
 model:
   channels: 24        # residual block feature channels
   blocks: 3           # residual blocks (2 convolutions each)
@@ -9,17 +11,18 @@ model:
   gru_layers: 1
   dropout: 0.0
 train:
-  epochs: 30
+  epochs: 80
   batch_size: 64
   lr: 0.003
   weight_decay: 0.0001
-  patience: 6
+  patience: 12
   seed: 0
   stance_weight: 3.0          # extra weight of low-motion samples (see regress_trainer.hpp)
   stance_gyro_rad_s: 0.5      # [rad/s] true foot |omega| below which a sample counts as stance
-  max_train_seconds: 240      # [s] per per-gait model (pooled: x4), cap on a shared machine (0: none)
-  threads: 2
-  max_train_windows: 1000     # per gait, evenly spaced (windows overlap by half); pooled gets the union
+  integral_weight: 0          # drift term (regress_trainer.hpp); 1.0 tried on walk: unstable, RMSE 3.95 vs 1.95
+  max_train_seconds: 0        # [s] wall-clock cap per model (0: none; a cap makes results load-dependent)
+  threads: 1
+  max_train_windows: 0        # per gait, evenly spaced (0: all); pooled gets the union
 ridge:
   lambdas: [0.00001, 0.0001, 0.001, 0.01, 0.1, 1, 10]
   max_windows: 3000

@@ -11,17 +11,17 @@ model:
   gru_layers: 1
   dropout: 0.0
 train:
-  epochs: 30
+  epochs: 40
   batch_size: 64
   lr: 0.003
   weight_decay: 0.0001
-  patience: 6
+  patience: 8
   seed: 0
   stance_weight: 3.0          # extra weight of low-motion samples (see regress_trainer.hpp)
   stance_gyro_rad_s: 0.5      # [rad/s] true foot |omega| below which a sample counts as stance
-  max_train_seconds: 75       # [s] per per-gait model (demo budget)
-  threads: 2
-  max_train_windows: 1000     # per gait, evenly spaced (windows overlap by half); pooled gets the union
+  max_train_seconds: 120      # [s] per per-gait model (demo budget; a safety cap, ~40 s at load 1)
+  threads: 1                  # see configs/virtual_imu.yaml: 2 threads are 20-50x slower on a shared machine
+  max_train_windows: 2000     # per gait, evenly spaced (windows overlap by half); pooled gets the union
 ridge:
   lambdas: [0.00001, 0.0001, 0.001, 0.01, 0.1, 1, 10]
   max_windows: 3000

@@ -156,7 +156,8 @@ int main(int argc, char** argv) {
     j["units"] = {{"acc", "m/s^2"}, {"gyro", "deg/s"}};
     j["loss"] = {{"kind", "per-channel normalized MSE, stance-weighted"},
                  {"stance_weight", cfg.train.stance_weight},
-                 {"stance_gyro_rad_s", cfg.train.stance_gyro_rad_s}};
+                 {"stance_gyro_rad_s", cfg.train.stance_gyro_rad_s},
+                 {"integral_weight", cfg.train.integral_weight}};
     vins::models::ResNetGru pooled_model{nullptr};
     if (pooled) {
       std::vector<vt::RegressWindows> tr, va;

@@ -63,6 +63,7 @@ RegressConfig LoadRegressConfig(const std::string& path, HugadbConfig* hugadb) {
     t.Read("seed", c.train.seed);
     t.Read("stance_weight", c.train.stance_weight);
     t.Read("stance_gyro_rad_s", c.train.stance_gyro_rad_s);
+    t.Read("integral_weight", c.train.integral_weight);
     t.Read("max_train_seconds", c.train.max_train_seconds);
     t.Read("threads", c.train.threads);
     t.Read("max_train_windows", c.max_train_windows);

@@ -30,6 +30,7 @@ std::string RegressTrainOptions::Validate() const {
   if (patience < 1) return bad("patience", patience, "must be >= 1");
   if (stance_weight < 0) return bad("stance_weight", stance_weight, "must be >= 0");
   if (!(stance_gyro_rad_s > 0)) return bad("stance_gyro_rad_s", stance_gyro_rad_s, "must be > 0");
+  if (!(integral_weight >= 0)) return bad("integral_weight", integral_weight, "must be >= 0");
   if (max_train_seconds < 0) return bad("max_train_seconds", max_train_seconds, "must be >= 0");
   if (threads < 1) return bad("threads", threads, "must be >= 1");
   const std::string a = augment.Validate();
@@ -100,7 +101,14 @@ torch::Tensor RegressLoss(models::ResNetGru& model, const torch::Tensor& pred_no
   const torch::Tensor omega = Y.slice(-1, 3, 6).norm(2, -1);       // true foot |omega| [rad/s]
   torch::Tensor w = 1.0 + o.stance_weight * (omega < o.stance_gyro_rad_s).to(torch::kFloat32);
   if (valid.defined()) w = w * valid.to(torch::kFloat32);
-  return (w * se).sum() / w.sum().clamp_min(1e-6);
+  torch::Tensor loss = (w * se).sum() / w.sum().clamp_min(1e-6);
+  if (o.integral_weight > 0) {  // drift term (header): running sum of the normalized error
+    torch::Tensor e = pred_norm - y_norm;                            // (B, W, 6)
+    if (valid.defined()) e = e * valid.to(torch::kFloat32).unsqueeze(-1);
+    const double window = static_cast<double>(e.size(1));
+    loss = loss + o.integral_weight * e.cumsum(1).pow(2).mean() / window;
+  }
+  return loss;
 }
 
 double EvaluateRegressLoss(models::ResNetGru& model, const RegressWindows& data,

@@ -10,6 +10,14 @@
 // drowned by the swing errors, which matters because the ZUPT detector of the VINS thresholds
 // exactly those small angular rates. Samples with valid = 0 (saturated sensors) do not count.
 //
+// Drift term (integral_weight > 0): the VINS integrates the virtual foot IMU between two
+// stances, so an error that keeps its sign for a swing (a bias, a misplaced peak) costs far more
+// in position than the same RMSE as white noise. With e_ntc = valid_nt (yhat_ntc - y_ntc)/sigma_c
+// and its running sum E_ntc = sum_{k<=t} e_nkc,
+//   L += integral_weight * sum_{n,t,c} E_ntc^2 / (6 N W^2),
+// which is O(1/2) for white unit errors and grows with W for correlated ones, so it targets the
+// low-frequency error that strapdown integration turns into velocity and attitude drift.
+//
 // Adam with decoupled weight decay, cosine learning-rate decay, model selection and early
 // stopping on the validation loss, a checkpoint after every epoch (atomic), resume.
 #include <torch/torch.h>
@@ -30,6 +38,7 @@ struct RegressTrainOptions {
   uint64_t seed = 0;              ///< initialization and shuffling
   double stance_weight = 3.0;     ///< extra loss weight of low-motion (stance) samples
   double stance_gyro_rad_s = 0.5; ///< [rad/s] true foot |omega| below which a sample is stance
+  double integral_weight = 0;     ///< weight of the drift (running-sum) term; 0: plain MSE
   double max_train_seconds = 0;   ///< wall-clock cap of the whole run (0: none); breaks determinism
   int threads = 1;                ///< intra-op threads
   int stop_after_epochs = 0;      ///< end this call after so many epochs, as a kill would (tests)
