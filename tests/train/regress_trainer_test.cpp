@@ -89,3 +89,32 @@ TEST(RegressTrainer, StanceWeightAndMask) {
   valid[0][0] = 0;  // masking the swing sample removes the only error
   EXPECT_NEAR(vt::RegressLoss(m, pred, Y, valid, o).item<double>(), 0.0, 1e-9);
 }
+
+TEST(RegressTrainer, DriftTermPunishesASteadyErrorMoreThanAnAlternatingOne) {
+  auto m = Tiny(1);
+  m->eval();
+  const int64_t W = 16;
+  torch::Tensor Y = torch::zeros({1, W, 6});
+  Y.select(2, 3).fill_(2.0);  // all swing: stance weighting out of the way
+  torch::Tensor steady = torch::zeros({1, W, 6}), alternating = torch::zeros({1, W, 6});
+  for (int64_t t = 0; t < W; ++t) {
+    steady[0][t][0] = 1.0;                          // a bias: its running sum grows with t
+    alternating[0][t][0] = (t % 2 == 0) ? 1.0 : -1.0;  // same MSE, running sum stays in {0, 1}
+  }
+  steady = m->NormalizeOutput(Y + steady);  // predictions in normalized units, error on acc_x only
+  alternating = m->NormalizeOutput(Y + alternating);
+  vt::RegressTrainOptions o;
+  o.integral_weight = 0;
+  const double mse_s = vt::RegressLoss(m, steady, Y, {}, o).item<double>();
+  const double mse_a = vt::RegressLoss(m, alternating, Y, {}, o).item<double>();
+  EXPECT_NEAR(mse_s, mse_a, 1e-6) << "same plain MSE";
+  o.integral_weight = 1;
+  const double drift_s = vt::RegressLoss(m, steady, Y, {}, o).item<double>() - mse_s;
+  const double drift_a = vt::RegressLoss(m, alternating, Y, {}, o).item<double>() - mse_a;
+  // Running sums: steady 1..W, alternating 1,0,1,0...; one channel of six, divided by W.
+  double ss = 0, sa = 0;
+  for (int64_t t = 1; t <= W; ++t) { ss += double(t) * t; sa += (t % 2) ? 1.0 : 0.0; }
+  EXPECT_NEAR(drift_s, ss / (6.0 * W * W), 1e-5);
+  EXPECT_NEAR(drift_a, sa / (6.0 * W * W), 1e-6);
+  EXPECT_GT(drift_s, 20 * drift_a);
+}
