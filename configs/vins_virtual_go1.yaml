@@ -1,7 +1,20 @@
 # VINS configuration for the VIRTUAL foot IMU of the simulated Go1 (vins_slam --mode lins+vins,
 # vins_zupt --virtual-imu): the foot IMU synthesized from the torso IMU by the per-gait
-# ResNet-GRU exports. Same as configs/vins_sim_go1.yaml except the still-start alignment's
-# accelerometer spread: the synthesized foot is not as quiet as a real sensor at rest.
+# ResNet-GRU exports. Same as configs/vins_sim_go1.yaml except where the virtual foot differs
+# from a real sensor (all values from the models' VALIDATION windows, never from a scenario run):
+#  * filter noise: the per-sample error of the virtual foot, not a datasheet noise density.
+#    Held-out RMSE of the full-data models (vins_train_regressor, configs/virtual_imu.yaml):
+#    acc 1.6-3.7 m/s^2, gyro 12-29 deg/s (0.2-0.5 rad/s). With the sensor's own 0.5 m/s^2 /
+#    0.5 deg/s the filter trusts the virtual gyro ~30x too much, its tilt runs away and the
+#    stride speed doubles after ~40 s (validation sessions gs_042/gs_032/gs_011: 90th
+#    percentile of stride speed / true speed 2.4 -> 0.97 with the values below);
+#  * detector: the paper's mean angular rate with the per-gait threshold that maximizes the
+#    stance F1 on the validation windows (metrics "stance" of vins_train_regressor: walk 3.2,
+#    uphill 2.45, downhill 2.29 rad/s, the same for the true foot IMU to 0.2 rad/s, so they are
+#    properties of the gait, not of one model). Run keeps SHOE: in a run stance the calf turns as
+#    fast as in swing (median |omega| 5.7 vs 5.6 rad/s), no angular-rate threshold separates them;
+#  * the still-start alignment's accelerometer spread: the synthesized foot is not as quiet as
+#    a real sensor at rest.
 rate_hz: 200
 rate_tolerance: 0.1
 nominal_dt: false
@@ -19,8 +32,8 @@ alignment:
   max_acc_std_mps2: 0.2
   gyro_bias_from_still: true
 filter:
-  sigma_acc_mps2: 0.5
-  sigma_gyro_radps: 0.0087266463
+  sigma_acc_mps2: 2.0        # [m/s^2] per sample: virtual-foot error (header)
+  sigma_gyro_radps: 0.25     # [rad/s] per sample: virtual-foot error (header)
   sigma_zupt_mps: 0.01
   position_step: pyshoe
   init_sigma_p_m: 1.0e-5
@@ -31,7 +44,10 @@ input:
 zupt:
   default_gait: walk
   gaits:
-    walk: &shoe_adaptive
+    walk: {detector: mean_angular_rate, window: 9, threshold_mode: fixed, threshold: 3.2}
+    uphill: {detector: mean_angular_rate, window: 9, threshold_mode: fixed, threshold: 2.45}
+    downhill: {detector: mean_angular_rate, window: 9, threshold_mode: fixed, threshold: 2.29}
+    run:
       detector: shoe
       window: 5
       block_windows: true
@@ -44,6 +60,3 @@ zupt:
       adaptive_margin_log10: 0.6
       min_threshold: 1.0e6
       max_threshold: 1.0e10
-    run: *shoe_adaptive
-    uphill: *shoe_adaptive
-    downhill: *shoe_adaptive
