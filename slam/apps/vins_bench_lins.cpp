@@ -74,6 +74,11 @@ int main(int argc, char** argv) {
     const double rss0 = RssMb("VmRSS:");
     const vins::Recording rec = vins::sim::SimulateSession(sc.sim, session);
     const vins::sim::Trajectory traj = vins::sim::BuildSessionTrajectory(sc.sim, session);
+#if defined(__GLIBC__)
+    // Hand the simulation's freed transient back to the system, so the RSS trace below shows
+    // the streamed part's own memory rather than reuse of that pool.
+    malloc_trim(0);
+#endif
     const double rss_after_imu = RssMb("VmRSS:");
     // The IMU simulation above has its own transient peak; reset the high-water mark (Linux
     // clear_refs "5") so the streamed part's peak, LINS', is measured on its own.
