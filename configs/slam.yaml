@@ -74,4 +74,6 @@ fusion:
     max_stride_age_s: 2.0            # [s] newest usable stride at most this old (after the latency)
     window_s: 2.0                    # [s] strides ending within this window: distance / time
     max_stride_s: 3.0
-    huber_k: 3.0                     # robust (Huber IRLS) weight of a row beyond 3 sigma; 0: off
+    huber_k: 0                       # Huber IRLS weight beyond k sigma (0: off). k = 3 cost the court
+                                     # most of its correction (lins+foot ATE 3.5 -> 17.7 m): a large
+                                     # residual there is LINS drifting, not a bad stride

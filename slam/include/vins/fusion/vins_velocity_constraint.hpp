@@ -35,7 +35,7 @@ struct VelocityConstraintConfig {
   /// Huber robust weighting of each row (0: off): a residual beyond huber_k standard deviations
   /// gets its variance scaled by |r| / (huber_k sigma), i.e. the Huber loss's IRLS weight, so a
   /// bogus stride (missed stance, virtual-IMU glitch) pulls LINS linearly, not quadratically.
-  double huber_k = 3.0;
+  double huber_k = 0.0;
   std::string Validate() const;
 };
 
