@@ -207,3 +207,12 @@ TEST(HugadbConfig, ReadsMirrorTrainStrideAndAugment) {
   EXPECT_THROW(vt::LoadRegressConfig(p.string(), &h), vins::InputError);
   fs::remove(p);
 }
+
+TEST(HugadbConfig, ShippedConfigLoads) {
+  vt::HugadbConfig h;
+  const vt::RegressConfig c =
+      vt::LoadRegressConfig(std::string(VINS_SOURCE_DIR) + "/configs/hugadb.yaml", &h);
+  EXPECT_EQ(h.left_mirror, (std::vector<double>{1, -1, 1, -1, 1, -1}));
+  EXPECT_GT(c.train.augment.probability, 0);
+  EXPECT_TRUE(c.model.AcceptsWindow(h.window));
+}

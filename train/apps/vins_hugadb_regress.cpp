@@ -1,7 +1,10 @@
 // vins_hugadb_regress: the virtual-IMU regressor on real data. HuGaDB walking recordings,
 // thigh IMU -> foot IMU, split by file ("-Test" files held out), saturated samples masked out
 // of loss and metrics; the same ResNet-GRU, the same metrics and baselines as
-// vins_train_regressor (M.json: per_gait.walk.<model|ridge|mean>.<acc|gyro>.{rmse,m,s,nrmse,rmse_axes}).
+// vins_train_regressor (M.json: per_gait.walk.<model|ridge|mean>.<acc|gyro>.{rmse,m,s,nrmse,
+// nrmse_pooled,rmse_axes} on the test files, and the same under validation.walk for model
+// selection). With hugadb.left_mirror the left leg is trained in the right leg's frame and
+// evaluated back in its own.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
