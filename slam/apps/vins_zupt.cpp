@@ -26,6 +26,7 @@
 #include "vins/data/recording_io.hpp"
 #include "vins/runtime/virtual_foot.hpp"
 #include "vins/ins/pyshoe_protocol.hpp"
+#include "vins/ins/torso_heading.hpp"
 #include "vins/ins/vins_config.hpp"
 #include "vins/ins/zupt_navigator.hpp"
 
@@ -78,6 +79,7 @@ struct Input {
   MatX3 truth;                              ///< per sample, or 0 rows
   int truth_lag = 0;
   std::vector<std::uint8_t> reference_zv;   ///< per sample, or empty
+  vins::ImuStream torso;                    ///< the recording's torso IMU (.h5 input), for --heading torso
 };
 
 Input ReadCsvInput(const std::string& path, const CsvInputConfig& c, double rate_hz,
@@ -132,6 +134,7 @@ Input ReadH5Input(const std::string& path, const std::string& virtual_models = "
   vins::Recording rec = vins::ReadRecordingH5(path);
   Input in;
   in.foot = rec.foot;
+  in.torso = rec.torso;
   vins::ClockMap truth_clock;  // tau -> clock of in.foot (for the truth below)
   if (rec.truth) truth_clock = rec.truth->foot_clock;
   if (!virtual_models.empty()) {
@@ -205,6 +208,10 @@ int main(int argc, char** argv) {
     app.add_option("--contact-threshold", contact_threshold, "contact where the contact column exceeds this");
     app.add_flag("--detect-only", detect_only, "only detect stance (no alignment or navigation): --out gets CSV t,statistic,threshold,stance");
     app.add_option("--gait", gait_name, "gait label for the whole input (walk, run, uphill, downhill)");
+    std::string heading = "foot";
+    app.add_option("--heading", heading, "heading source: foot (the filter's own yaw) or torso (the recording's "
+                   "torso IMU supplies the heading changes between stances; .h5 input; README \"VINS\")")
+        ->check(CLI::IsMember({"foot", "torso"}));
     bool virtual_imu = false;
     std::string models_dir;
     app.add_flag("--virtual-imu", virtual_imu, "synthesize the foot IMU from the recording's torso IMU (needs --models; .h5 input)");
@@ -254,7 +261,16 @@ int main(int argc, char** argv) {
                       (m.contains("detection") ? ", F1 " + std::to_string(m["detection"]["f1"].get<double>()) : ""));
       return 0;
     }
-    const vins::ins::ZuptResult r = vins::ins::RunZuptNavigator(in.foot, in.gait, cfg, input);
+    if (heading == "torso" && in.torso.empty())
+      throw vins::InputError("--heading", heading, "needs a recording .h5 with a torso IMU as --input");
+    vins::ins::ZuptResult r = vins::ins::RunZuptNavigator(in.foot, in.gait, cfg, input);
+    double heading_correction = 0;
+    if (heading == "torso") {
+      // Foot and torso clocks are taken as one here (tens of ms apart in a recording): the
+      // error this makes at a turn is removed at the next stances (torso_heading.hpp).
+      const vins::ins::YawTrack yaw = vins::ins::TorsoYawTrack(in.torso, cfg.alignment, in.torso.nominal_rate_hz > 0 ? in.torso.nominal_rate_hz : cfg.rate_hz, input);
+      heading_correction = vins::ins::ApplyHeadingTrack(r, yaw);
+    }
     WriteTum(out, r);
 
     nlohmann::json m;
@@ -270,6 +286,8 @@ int main(int argc, char** argv) {
     m["stance_fraction"] = double(stance) / double(std::max<Eigen::Index>(1, in.foot.size()));
     m["zupt_updates"] = r.zupt_updates;
     m["strides"] = r.strides.size();
+    m["heading"] = heading;
+    if (heading == "torso") m["heading_correction_end_deg"] = heading_correction * 180.0 / M_PI;
     double est_dist = 0;
     for (size_t i = 1; i < r.samples.size(); ++i) est_dist += (r.samples[i].p_w - r.samples[i - 1].p_w).head<2>().norm();
     m["estimate_distance_m"] = est_dist;
