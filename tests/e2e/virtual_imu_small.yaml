@@ -1,5 +1,5 @@
 # End-to-end test (tests/python/pipeline_e2e_test.py): configs/demo/virtual_imu.yaml for the small
-# dataset of tests/e2e/gait_sessions_small.yaml. Model, loss, epochs and stance detector are the
+# dataset of tests/e2e/gait_sessions_small.yaml. Model, loss and stance detector are the
 # default's; no wall-clock cap (it would make the result depend on the machine's load) and one
 # thread (two threads on two shared cores are many times slower, and one is bit-reproducible).
 # ResNet-GRU virtual foot IMU, one model per gait (vins_train_regressor). Seed 000 §3.2.1.

@@ -101,10 +101,11 @@ def check_derived_configs():
 
     reg = load_yaml(os.path.join(E2E, "virtual_imu_small.yaml"))
     reg_full = load_yaml(os.path.join(SRC, "configs/demo/virtual_imu.yaml"))
-    for key in ("max_train_seconds", "threads"):
+    sizes = ("epochs", "patience", "max_train_windows", "max_train_seconds", "threads")  # budget, not method
+    for key in sizes:
         reg["train"][key] = reg_full["train"][key]
     check(reg == reg_full, "virtual_imu_small.yaml differs from configs/demo/virtual_imu.yaml beyond "
-                           "train.max_train_seconds and train.threads")
+                           "train." + "/".join(sizes))
 
     cor = load_yaml(os.path.join(E2E, "corridor_short.yaml"))
     cor_full = load_yaml(os.path.join(SRC, "configs/sim/corridor.yaml"))
