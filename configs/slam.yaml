@@ -77,3 +77,4 @@ fusion:
     huber_k: 0                       # Huber IRLS weight beyond k sigma (0: off). k = 3 cost the court
                                      # most of its correction (lins+foot ATE 3.5 -> 17.7 m): a large
                                      # residual there is LINS drifting, not a bad stride
+    heading_jacobian: false          # rows leave the attitude alone (see vins_velocity_constraint.hpp)

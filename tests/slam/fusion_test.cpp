@@ -144,10 +144,10 @@ TEST(VinsVelocityConstraint, ActsOnlyAlongTheDegenerateDirectionWithACorrectJaco
   ASSERT_EQ(m.r.size(), 1);
   // Residual: along-axis velocity minus the stride speed (sign convention h(x) - z).
   EXPECT_NEAR(m.r[0], axis.dot(x.v_w) - 1.2, 1e-9);
-  // Only the velocity block is touched, and only along the axis.
+  // Velocity along the axis, and attitude through the LINS heading h_w; nothing else.
   Eigen::RowVectorXd H = m.H.row(0);
   EXPECT_NEAR((H.segment<3>(lins::kIdxVel).transpose() - axis).norm(), 0, 1e-12);
-  EXPECT_NEAR(H.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(H.segment<3>(lins::kIdxPos).norm() + H.tail<lins::kStateDim - 9>().norm(), 0.0, 1e-12);
   // Numerical Jacobian over the whole 18-d error state.
   for (int k = 0; k < lins::kStateDim; ++k) {
     lins::StateVec dx = lins::StateVec::Zero();
@@ -155,13 +155,8 @@ TEST(VinsVelocityConstraint, ActsOnlyAlongTheDegenerateDirectionWithACorrectJaco
     lins::LinearizedMeasurement mp;
     c.Linearize(x.BoxPlus(dx), d, mp);
     const double num = (mp.r[0] - m.r[0]) / 1e-6;
-    // The heading h_w depends on attitude, but the corridor axis is held fixed here, so the
-    // residual's attitude derivative is that of -u^T (s h_w); check all blocks numerically.
-    if (k >= lins::kIdxVel && k < lins::kIdxVel + 3) {
-      EXPECT_NEAR(num, H[k], 1e-6) << "state " << k;
-    } else if (k >= lins::kIdxRot + 3) {
-      EXPECT_NEAR(num, 0.0, 1e-6) << "state " << k;
-    }
+    // The corridor axis is held fixed here, so the attitude derivative is that of -u^T (s h_w).
+    EXPECT_NEAR(num, H[k], 1e-5) << "state " << k;
   }
 }
 
@@ -206,6 +201,39 @@ TEST(VinsVelocityConstraint, HuberWeightSoftensOnlyOutlyingStrides) {
   off.BeginScan(true);
   ASSERT_TRUE(off.Linearize(x, CorridorDegeneracy(Eigen::Vector3d::UnitX()), m));
   EXPECT_NEAR(m.R(0, 0), var, 1e-12);
+}
+
+TEST(VinsVelocityConstraint, AttitudeJacobianOfTheLinsHeadingMatchesNumericalDifferences) {
+  // A tilted body whose heading is 0.25 rad off the corridor axis: the residual depends on the
+  // attitude through h_w, and H's attitude block must match central differences.
+  StrideVelocityTrack track(Strides(1.1, 0.5, 20));
+  VelocityConstraintConfig cfg;
+  cfg.heading_jacobian = true;
+  VinsVelocityConstraint c(cfg, &track);
+  c.BeginScan(true);
+  lins::NavState x;
+  x.t = 3.0;
+  x.R_w_b = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
+             Eigen::AngleAxisd(-0.15, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  x.v_w = Eigen::Vector3d(0.7, 0.5, 0.05);
+  const auto d = CorridorDegeneracy(Eigen::Vector3d(std::cos(0.15), std::sin(0.15), 0.0));
+  lins::LinearizedMeasurement m;
+  ASSERT_TRUE(c.Linearize(x, d, m));
+  const Eigen::RowVector3d H_rot = m.H.block<1, 3>(0, lins::kIdxRot);
+  EXPECT_GT(H_rot.norm(), 0.1) << "heading off the axis: the attitude must matter";
+  for (int k = 0; k < 3; ++k) {
+    lins::StateVec dx = lins::StateVec::Zero();
+    dx[lins::kIdxRot + k] = 1e-6;
+    lins::LinearizedMeasurement mp, mm;
+    c.Linearize(x.BoxPlus(dx), d, mp);
+    c.Linearize(x.BoxPlus(-dx), d, mm);
+    EXPECT_NEAR((mp.r[0] - mm.r[0]) / 2e-6, H_rot[k], 1e-6) << "attitude " << k;
+  }
+  cfg.heading_jacobian = false;  // heading taken as given: velocity rows only
+  VinsVelocityConstraint given(cfg, &track);
+  given.BeginScan(true);
+  ASSERT_TRUE(given.Linearize(x, d, m));
+  EXPECT_EQ((m.H.block<1, 3>(0, lins::kIdxRot).norm()), 0.0);
 }
 
 }  // namespace

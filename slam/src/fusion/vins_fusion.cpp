@@ -31,6 +31,7 @@ FusionConfig ParseFusionConfig(YamlMap& fusion) {
   k.Read("window_s", c.constraint.window_s);
   k.Read("max_stride_s", c.constraint.max_stride_s);
   k.Read("huber_k", c.constraint.huber_k);
+  k.Read("heading_jacobian", c.constraint.heading_jacobian);
   k.Finish();
   const std::filesystem::path dir = std::filesystem::path(fusion.file()).parent_path();
   auto resolve = [&](const std::string& key, std::string& value) {

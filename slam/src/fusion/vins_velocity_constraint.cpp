@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vins/lins/so3.hpp"
+
 namespace vins::fusion {
 
 std::string VelocityConstraintConfig::Validate() const {
@@ -62,8 +64,15 @@ bool VinsVelocityConstraint::Linearize(const lins::NavState& x,
   if (U.cols() == 0) return false;
   Eigen::Vector3d h_w = x.R_w_b.col(0);
   h_w.z() = 0;
-  if (h_w.norm() < 1e-6) return false;  // body pointing straight up: no heading
-  h_w.normalize();
+  const double h_norm = h_w.norm();
+  if (h_norm < 1e-6) return false;  // body pointing straight up: no heading
+  h_w /= h_norm;
+  // d h_w / d theta (right perturbation R Exp(theta)): a = R e_x moves by -R [e_x]x theta, and
+  // h = P a / |P a| (P: horizontal projection) by (I - h h^T) P da / |P a|.
+  Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
+  P(2, 2) = 0;
+  const Eigen::Matrix3d dh_dtheta = -(Eigen::Matrix3d::Identity() - h_w * h_w.transpose()) * P * x.R_w_b *
+                                    lins::Skew(Eigen::Vector3d::UnitX()) / h_norm;
   const Eigen::Vector3d v_meas = speed * h_w + v_z * Eigen::Vector3d::UnitZ();
   const double var = cfg_.sigma_abs_mps * cfg_.sigma_abs_mps +
                      (cfg_.sigma_rel * speed) * (cfg_.sigma_rel * speed);
@@ -74,6 +83,8 @@ bool VinsVelocityConstraint::Linearize(const lins::NavState& x,
   for (int i = 0; i < k; ++i) {
     const Eigen::Vector3d u = U.col(i);
     out.H.block<1, 3>(i, lins::kIdxVel) = u.transpose();
+    if (cfg_.heading_jacobian)  // r = u^T v - u^T (s h + v_z e_z)
+      out.H.block<1, 3>(i, lins::kIdxRot) = -speed * u.transpose() * dh_dtheta;
     out.r[i] = u.dot(x.v_w) - u.dot(v_meas);
     // Huber IRLS weight (header): variance * |r| / (k sigma) beyond k sigma.
     const double gate = cfg_.huber_k * std::sqrt(var);

@@ -36,6 +36,12 @@ struct VelocityConstraintConfig {
   /// gets its variance scaled by |r| / (huber_k sigma), i.e. the Huber loss's IRLS weight, so a
   /// bogus stride (missed stance, virtual-IMU glitch) pulls LINS linearly, not quadratically.
   double huber_k = 0.0;
+  /// Whether the rows carry d r / d theta through the LINS heading h_w (the exact Jacobian of
+  /// r = u^T v - u^T (s h_w + v_z e_z)). Off: the heading is taken as given, so the assumption
+  /// "the robot walks along its body x axis" cannot rotate LINS's attitude; only velocity is
+  /// corrected. Measured (default-seed scenes, lins+vins): on 6.3 / 4.4 m / 0.32 m, off
+  /// 5.9 % / 3.1 m / 0.51 m (corridor relative error / court ATE / campus mean error).
+  bool heading_jacobian = false;
   std::string Validate() const;
 };
 
