@@ -128,11 +128,7 @@ int main(int argc, char** argv) {
       for (std::size_t j = 0; j < s.size(); ++j) raw.xyz_l[j] = s.xyz.row(static_cast<Eigen::Index>(j)).transpose();
       raw.dt = s.dt;
       raw.ring = s.ring;
-      while (k < rec.torso.size() && (k == 0 || rec.torso.t[k - 1] <= raw.t0 + sweep)) {
-        lins.AddImu({rec.torso.t[k], rec.torso.acc.row(k).transpose(), rec.torso.gyro.row(k).transpose()});
-        ++k;
-      }
-      if (rec.torso.t[k - 1] < raw.t0 + sweep) break;  // the IMU ends first
+      if (!vins::lins::FeedImuThrough(lins, rec.torso, k, raw.t0 + sweep)) break;  // the IMU ends first
       const vins::lins::ScanResult r = lins.ProcessScan(raw);
       if (lins.status() == vins::lins::LinsStatus::kFailed) break;
       if (i % trace_every == 0)

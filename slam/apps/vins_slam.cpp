@@ -131,13 +131,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < sc.size(); ++i) raw.xyz_l[i] = sc.xyz.row(static_cast<Eigen::Index>(i)).transpose();
       raw.dt = sc.dt;
       raw.ring = sc.ring;
-      const double t_end = sc.t0 + sweep;
-      // Feed the IMU up to and including the first sample after the scan end.
-      while (next_imu < imu.size() && (next_imu == 0 || imu.t[next_imu - 1] <= t_end)) {
-        lins.AddImu({imu.t[next_imu], imu.acc.row(next_imu).transpose(), imu.gyro.row(next_imu).transpose()});
-        ++next_imu;
-      }
-      if (next_imu >= imu.size() && imu.t[imu.size() - 1] < t_end) break;  // IMU ends first
+      if (!vins::lins::FeedImuThrough(lins, imu, next_imu, sc.t0 + sweep)) break;  // IMU ends first
       results.push_back(lins.ProcessScan(raw));
       if (lins.status() == vins::lins::LinsStatus::kFailed) break;
     }

@@ -45,11 +45,7 @@ inline Run SimulateAndRun(
     for (Eigen::Index i = 0; i < s.xyz.rows(); ++i) raw.xyz_l.push_back(s.xyz.row(i).transpose());
     raw.dt = s.dt;
     raw.ring = s.ring;
-    while (k < imu.size() && (k == 0 || imu.t[k - 1] <= raw.t0 + raw.duration_s)) {
-      lins.AddImu({imu.t[k], imu.acc.row(k).transpose(), imu.gyro.row(k).transpose()});
-      ++k;
-    }
-    if (imu.t[k - 1] < raw.t0 + raw.duration_s) break;  // the IMU ends first
+    if (!FeedImuThrough(lins, imu, k, raw.t0 + raw.duration_s)) break;  // the IMU ends first
     run.results.push_back(lins.ProcessScan(raw));
     if (lins.status() == LinsStatus::kFailed) break;
   }

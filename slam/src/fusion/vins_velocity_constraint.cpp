@@ -67,15 +67,18 @@ bool VinsVelocityConstraint::Linearize(const lins::NavState& x,
   const double h_norm = h_w.norm();
   if (h_norm < 1e-6) return false;  // body pointing straight up: no heading
   h_w /= h_norm;
-  // d h_w / d theta (right perturbation R Exp(theta)): a = R e_x moves by -R [e_x]x theta, and
-  // h = P a / |P a| (P: horizontal projection) by (I - h h^T) P da / |P a|.
-  Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
-  P(2, 2) = 0;
-  const Eigen::Matrix3d dh_dtheta = -(Eigen::Matrix3d::Identity() - h_w * h_w.transpose()) * P * x.R_w_b *
-                                    lins::Skew(Eigen::Vector3d::UnitX()) / h_norm;
   const Eigen::Vector3d v_meas = speed * h_w + v_z * Eigen::Vector3d::UnitZ();
   const double var = cfg_.sigma_abs_mps * cfg_.sigma_abs_mps +
                      (cfg_.sigma_rel * speed) * (cfg_.sigma_rel * speed);
+  // d h_w / d theta (right perturbation R Exp(theta)): a = R e_x moves by -R [e_x]x theta, and
+  // h = P a / |P a| (P: horizontal projection) by (I - h h^T) P da / |P a|.
+  Eigen::Matrix3d dh_dtheta = Eigen::Matrix3d::Zero();
+  if (cfg_.heading_jacobian) {
+    Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
+    P(2, 2) = 0;
+    dh_dtheta = -(Eigen::Matrix3d::Identity() - h_w * h_w.transpose()) * P * x.R_w_b *
+                lins::Skew(Eigen::Vector3d::UnitX()) / h_norm;
+  }
   const int k = static_cast<int>(U.cols());
   out.H = Eigen::MatrixXd::Zero(k, lins::kStateDim);
   out.r.resize(k);

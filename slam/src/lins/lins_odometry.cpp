@@ -452,4 +452,12 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
   return res;
 }
 
+bool FeedImuThrough(LinsOdometry& lins, const ImuStream& imu, Eigen::Index& next, double t_end) {
+  while (next < imu.size() && (next == 0 || imu.t[next - 1] <= t_end)) {
+    lins.AddImu({imu.t[next], imu.acc.row(next).transpose(), imu.gyro.row(next).transpose()});
+    ++next;
+  }
+  return next > 0 && imu.t[next - 1] >= t_end;
+}
+
 }  // namespace vins::lins

@@ -50,13 +50,14 @@ double ApplyHeadingTrack(ZuptResult& r, const YawTrack& track) {
   std::vector<double> c(k_anchor.size(), 0.0);
   const auto& s0 = r.samples[static_cast<size_t>(k_anchor[0])];
   const double psiT0 = track.At(s0.t);
-  double psiF = YawOf(s0.q_w_b), psiF_prev = psiF;
+  const double psiF0 = YawOf(s0.q_w_b);
+  double psiF = psiF0, psiF_prev = psiF0;
   for (size_t a = 1; a < k_anchor.size(); ++a) {
     const auto& s = r.samples[static_cast<size_t>(k_anchor[a])];
     const double y = YawOf(s.q_w_b);
     psiF += std::remainder(y - psiF_prev, 2.0 * M_PI);
     psiF_prev = y;
-    c[a] = (track.At(s.t) - psiT0) - (psiF - YawOf(s0.q_w_b));
+    c[a] = (track.At(s.t) - psiT0) - (psiF - psiF0);
   }
   // Correction per sample: 0 before the first anchor, linear between anchors, held after.
   auto correction = [&](Eigen::Index i) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "vins/data/imu_stream.hpp"
 #include "vins/lins/degeneracy.hpp"
 #include "vins/lins/features.hpp"
 #include "vins/lins/global_map.hpp"
@@ -175,5 +176,10 @@ class LinsOdometry {
   double last_scan_t0_ = -1e300;
   ExternalConstraint* external_ = nullptr;
 };
+
+/// Feeds `imu` to `lins` from sample `next` up to and including the first sample after
+/// `t_end` (the propagation a sweep ending at t_end needs); advances `next`. Returns false when
+/// the stream ends before t_end.
+bool FeedImuThrough(LinsOdometry& lins, const ImuStream& imu, Eigen::Index& next, double t_end);
 
 }  // namespace vins::lins

@@ -4,13 +4,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "vins/ins/rotation.hpp"
+
 namespace vins::lins {
 
-inline Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
+using ins::Skew;  // [v]x, one definition for both filters
 
 /// Exp: so(3) -> SO(3) (Rodrigues).
 inline Eigen::Matrix3d Exp(const Eigen::Vector3d& w) {
