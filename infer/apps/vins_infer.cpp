@@ -21,24 +21,6 @@
 #include "vins/infer/gait_classifier.hpp"
 #include "vins/infer/virtual_imu.hpp"
 
-namespace {
-
-std::string GaitTimelineCsv(const vins::infer::GaitClassifier& clf,
-                            const std::vector<vins::infer::GaitTimelineEntry>& timeline) {
-  std::string csv = "t,gait,p_walk,p_run,p_uphill,p_downhill\n";
-  char buf[160];
-  for (const auto& e : timeline) {
-    double p[vins::kNumGaits] = {0, 0, 0, 0};  // columns in the fixed gait order
-    for (std::size_t i = 0; i < clf.classes().size(); ++i) p[static_cast<int>(clf.classes()[i])] = e.probs[i];
-    std::snprintf(buf, sizeof(buf), "%.6f,%s,%.6f,%.6f,%.6f,%.6f\n", e.t, vins::GaitName(e.filtered).c_str(),
-                  p[0], p[1], p[2], p[3]);
-    csv += buf;
-  }
-  return csv;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"Run the exported models on a recording: gait timeline from the torso IMU."};
   std::string models_dir, recording_path, out_path, virtual_imu_path;
@@ -68,7 +50,7 @@ int main(int argc, char** argv) {
     std::optional<vins::infer::VirtualImu> vimu;
     if (!virtual_imu_path.empty()) vimu.emplace(models_dir);
     const auto timeline = clf.ClassifyStream(rec.torso, stream);
-    vins::WriteTextFileAtomic(out_path, GaitTimelineCsv(clf, timeline));
+    vins::WriteTextFileAtomic(out_path, vins::infer::GaitTimelineCsv(clf.classes(), timeline));
     vins::log::Info("classified " + std::to_string(timeline.size()) + " windows of " + recording_path +
                     " -> " + out_path);
     if (vimu) {

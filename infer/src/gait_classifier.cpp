@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "vins/common/errors.hpp"
 #include "vins/data/resample.hpp"
@@ -112,6 +113,19 @@ std::vector<GaitTimelineEntry> GaitClassifier::ClassifyStream(const ImuStream& t
     }
   }
   return out;
+}
+
+std::string GaitTimelineCsv(const std::vector<Gait>& classes, const std::vector<GaitTimelineEntry>& timeline) {
+  std::string csv = "t,gait,p_walk,p_run,p_uphill,p_downhill\n";
+  char buf[160];
+  for (const auto& e : timeline) {
+    double p[kNumGaits] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < classes.size() && i < e.probs.size(); ++i) p[static_cast<int>(classes[i])] = e.probs[i];
+    std::snprintf(buf, sizeof(buf), "%.6f,%s,%.6f,%.6f,%.6f,%.6f\n", e.t, GaitName(e.filtered).c_str(), p[0], p[1],
+                  p[2], p[3]);
+    csv += buf;
+  }
+  return csv;
 }
 
 }  // namespace vins::infer

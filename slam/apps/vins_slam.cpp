@@ -195,6 +195,8 @@ int main(int argc, char** argv) {
       vins::eval::WriteTum(out_dir + "/truth.tum", dec);
     }
     vins::WriteTextFileAtomic(out_dir + "/scans.csv", csv.str());
+    if (!fusion_mode.strides.gait_timeline_csv.empty())  // lins+vins: the gait the runtime classified
+      vins::WriteTextFileAtomic(out_dir + "/gaits.csv", fusion_mode.strides.gait_timeline_csv);
     std::vector<Eigen::Vector3f> map = lins.GlobalMap();
     const Eigen::Isometry3f T_f = T_w_est.cast<float>();
     for (auto& p : map) p = T_f * p;

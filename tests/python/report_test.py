@@ -104,8 +104,13 @@ def fake_run(root, corridor_vins_rel=4.0):
     write(os.path.join(v, "fake.foot.csv"), foot_csv)
     cls = g.copy()
     cls[(tt > 2.0) & (tt < 2.5)] = 0  # classifier late by half a second at the walk -> run switch
-    write(os.path.join(v, "fake.gaits.csv"), "t,gait,p_walk,p_run,p_uphill,p_downhill\n" +
-          "".join(f"{a:.3f},{GAITS[c]},0.25,0.25,0.25,0.25\n" for a, c in zip(tt[::5], cls[::5])))
+    gaits_csv = "t,gait,p_walk,p_run,p_uphill,p_downhill\n" + "".join(
+        f"{a:.3f},{GAITS[c]},0.25,0.25,0.25,0.25\n" for a, c in zip(tt[::5], cls[::5]))
+    write(os.path.join(v, "fake.gaits.csv"), gaits_csv)
+    # The corridor run's own timeline (vins_slam --mode lins+vins writes gaits.csv), on the same fake recording.
+    os.makedirs(os.path.join(root, "scenes", "corridor"))
+    fake_recording(os.path.join(root, "scenes", "corridor", "corridor.h5"))
+    write(os.path.join(root, "runs", "corridor", "lins_vins", "gaits.csv"), gaits_csv)
 
 
 def run_report(run, out, *extra):
@@ -149,7 +154,7 @@ def main():
         fake_run(run, corridor_vins_rel=4.0)
         out = os.path.join(tmp, "report")
         page, bars = run_report(run, out)
-        figs = ["confusion.png", "gait_timeline_sessions.png"] + [f"virtual_imu_{g}.png" for g in GAITS]
+        figs = ["confusion.png", "gait_timeline_sessions.png", "gait_timeline_scenes.png"] + [f"virtual_imu_{g}.png" for g in GAITS]
         for scene in ("corridor", "court", "campus"):
             figs += [f"traj_{scene}.png", f"error_distance_{scene}.png", f"map_{scene}.png", f"degeneracy_{scene}.png"]
         for f in figs:

@@ -2,17 +2,13 @@
 """Pipeline step for the report: runs `vins_infer` (the exported gait classifier and per-gait
 virtual-IMU regressors) on a few recordings and writes what vins_report.py plots.
 
-  run_virtual_imu.py --bin BIN --run OUT --sessions
+  run_virtual_imu.py --bin BIN --run OUT
       Test-split gait sessions (OUT/metrics/dataset.json; the models never trained on them)
       chosen greedily until all four gaits are covered (most windows of a missing gait first),
       at most --max-sessions. For each: OUT/virtual_imu/sessions/<name>.gaits.csv (the
       classifier's online gait timeline), <name>.foot.csv (the virtual foot IMU, torso clock) and
       <name>.json (recording, split, windows per gait, the command).
-  run_virtual_imu.py --bin BIN --run OUT --scenes
-      Each OUT/scenes/<scene>/*.h5: OUT/virtual_imu/scenes/<scene>.gaits.csv and <scene>.json.
-      vins_slam --mode lins+vins does not write its classified gait; vins_infer runs the same
-      export with the same stream options (its defaults = vins_slam's: stride 20 samples, the
-      default majority/hold filter), so this is the gait timeline vins_slam used.
+  The scenario runs need no step: vins_slam --mode lins+vins writes its own gaits.csv.
 
 Exit codes: 0 ok, 1 a vins_infer run failed, 2 bad input (no models, no recordings).
 """
@@ -81,9 +77,6 @@ def main():
     ap.add_argument("--bin", required=True, help="folder with vins_infer")
     ap.add_argument("--run", required=True, help="pipeline output folder (OUT)")
     ap.add_argument("--max-sessions", type=int, default=3)
-    what = ap.add_mutually_exclusive_group(required=True)
-    what.add_argument("--sessions", action="store_true", help="virtual foot IMU + gait timeline of gait sessions")
-    what.add_argument("--scenes", action="store_true", help="gait timeline of the scenario sequences")
     a = ap.parse_args()
     binary = os.path.join(a.bin, "vins_infer")
     models = os.path.join(a.run, "models")
@@ -94,40 +87,25 @@ def main():
         print(f"run_virtual_imu: error: {models}/gait_classifier.pt: not found", file=sys.stderr)
         return 2
     failed = 0
-    if a.sessions:
-        if not os.path.exists(os.path.join(models, "models.yaml")):
-            print(f"run_virtual_imu: error: {models}/models.yaml: not found", file=sys.stderr)
-            return 2
-        chosen, missing = choose_sessions(a.run, a.max_sessions)
-        if not chosen:
-            print(f"run_virtual_imu: error: no gait sessions under {a.run}/sessions", file=sys.stderr)
-            return 2
-        if missing:
-            print(f"run_virtual_imu: warning: no chosen session has {', '.join(missing)}", file=sys.stderr)
-        out = os.path.join(a.run, "virtual_imu", "sessions")
-        os.makedirs(out, exist_ok=True)
-        for name, path, split, windows in chosen:
-            rc, cmd = vins_infer(binary, models, path, os.path.join(out, name + ".gaits.csv"),
-                                 os.path.join(out, name + ".foot.csv"))
-            failed += rc != 0
-            if rc == 0:
-                write_json_atomic(os.path.join(out, name + ".json"),
-                                  {"recording": os.path.abspath(path), "split": split, "windows": windows,
-                                   "command": cmd})
-    else:
-        seqs = sorted(glob.glob(os.path.join(a.run, "scenes", "*", "*.h5")))
-        if not seqs:
-            print(f"run_virtual_imu: error: no sequences under {a.run}/scenes", file=sys.stderr)
-            return 2
-        out = os.path.join(a.run, "virtual_imu", "scenes")
-        os.makedirs(out, exist_ok=True)
-        for path in seqs:
-            scene = os.path.basename(os.path.dirname(path))
-            rc, cmd = vins_infer(binary, models, path, os.path.join(out, scene + ".gaits.csv"))
-            failed += rc != 0
-            if rc == 0:
-                write_json_atomic(os.path.join(out, scene + ".json"),
-                                  {"recording": os.path.abspath(path), "command": cmd})
+    if not os.path.exists(os.path.join(models, "models.yaml")):
+        print(f"run_virtual_imu: error: {models}/models.yaml: not found", file=sys.stderr)
+        return 2
+    chosen, missing = choose_sessions(a.run, a.max_sessions)
+    if not chosen:
+        print(f"run_virtual_imu: error: no gait sessions under {a.run}/sessions", file=sys.stderr)
+        return 2
+    if missing:
+        print(f"run_virtual_imu: warning: no chosen session has {', '.join(missing)}", file=sys.stderr)
+    out = os.path.join(a.run, "virtual_imu", "sessions")
+    os.makedirs(out, exist_ok=True)
+    for name, path, split, windows in chosen:
+        rc, cmd = vins_infer(binary, models, path, os.path.join(out, name + ".gaits.csv"),
+                             os.path.join(out, name + ".foot.csv"))
+        failed += rc != 0
+        if rc == 0:
+            write_json_atomic(os.path.join(out, name + ".json"),
+                              {"recording": os.path.abspath(path), "split": split, "windows": windows,
+                               "command": cmd})
     return 1 if failed else 0
 
 

@@ -6,8 +6,8 @@ Usage: vins_report.py --run OUT --out OUT/report
 Reads what the pipeline wrote (every part optional; a missing part is said, never invented):
   OUT/metrics/{dataset,classifier,regressor,vins_route_foot,vins_route_virtual}.json
   OUT/runs/<scene>/<mode>/{trajectory.tum,truth.tum,scans.csv,slam.json,eval.json,map.pcd}
-  OUT/virtual_imu/sessions/<name>.{gaits.csv,foot.csv,json}, OUT/virtual_imu/scenes/<scene>.{gaits.csv,json}
-    (tools/report/run_virtual_imu.py: vins_infer on test gait sessions and on the scenario sequences)
+  OUT/virtual_imu/sessions/<name>.{gaits.csv,foot.csv,json}, OUT/runs/<scene>/lins_vins/gaits.csv
+    (tools/report/run_virtual_imu.py: vins_infer on test gait sessions; vins_slam writes the scenario runs' gaits.csv)
   OUT/sessions/<name>.h5, OUT/scenes/<scene>/*.h5 (recordings: true foot IMU, true gait)
 Figures: confusion matrix, gait timelines (sessions and scenarios), virtual against real foot IMU
 per gait (seed 000 Fig. 6), per scenario the top-view trajectories, the horizontal error over
@@ -191,24 +191,29 @@ def section_classifier(rep, run):
 
 
 def _timeline_rows(run, kind):
-    """[(name, gaits csv dict, Recording, sidecar)] under OUT/virtual_imu/<kind>/."""
-    folder = os.path.join(run, "virtual_imu", kind)
+    """[(name, gaits csv dict, Recording, sidecar)]: kind "sessions" from OUT/virtual_imu/sessions/
+    (vins_infer on the test sessions), kind "scenes" from the gaits.csv that vins_slam --mode
+    lins+vins wrote in OUT/runs/<scene>/lins_vins/ (the timeline the runtime itself used)."""
     out = []
+    if kind == "scenes":
+        for name in SCENES:
+            g = os.path.join(run, "runs", name, "lins_vins", "gaits.csv")
+            if not os.path.exists(g):
+                continue
+            d = os.path.join(run, "scenes", name)
+            h5 = sorted(f for f in os.listdir(d) if f.endswith(".h5")) if os.path.isdir(d) else []
+            rec_path = os.path.join(d, h5[0]) if h5 else os.path.join(d, "sequence.h5")
+            out.append((name, load_csv(g), Recording(rec_path), {}))
+        return out
+    folder = os.path.join(run, "virtual_imu", kind)
     if not os.path.isdir(folder):
         return out
     names = sorted(f[:-len(".gaits.csv")] for f in os.listdir(folder) if f.endswith(".gaits.csv"))
-    if kind == "scenes":
-        names = sorted(names, key=lambda n: SCENES.index(n) if n in SCENES else len(SCENES))
     for name in names:
         side = load_json(os.path.join(folder, name + ".json")) or {}
         rec_path = side.get("recording")
         if not rec_path or not os.path.exists(rec_path):  # the folder may have moved: the pipeline's layout
-            if kind == "sessions":
-                rec_path = os.path.join(run, "sessions", name + ".h5")
-            else:
-                d = os.path.join(run, "scenes", name)
-                h5 = sorted(f for f in os.listdir(d) if f.endswith(".h5")) if os.path.isdir(d) else []
-                rec_path = os.path.join(d, h5[0]) if h5 else os.path.join(d, "sequence.h5")
+            rec_path = os.path.join(run, "sessions", name + ".h5")
         out.append((name, load_csv(os.path.join(folder, name + ".gaits.csv")), Recording(rec_path), side))
     return out
 
@@ -271,22 +276,20 @@ def section_gait_timeline(rep, run):
     sessions = _timeline_rows(run, "sessions")
     scenes = _timeline_rows(run, "scenes")
     if not sessions and not scenes:
-        rep.miss("gait timelines", f"no {run}/virtual_imu/{{sessions,scenes}}/*.gaits.csv "
-                 "(the pipeline step virtual_imu_sessions / gait_timeline_scenes did not run)")
+        rep.miss("gait timelines", f"no {run}/virtual_imu/sessions/*.gaits.csv and no runs/*/lins_vins/gaits.csv "
+                 "(the pipeline step virtual_imu_sessions / the lins+vins runs did not run)")
         return
     rows = []
     if scenes:
         drawn = _gait_timeline_figure(
             rep, scenes, "gait_timeline_scenes.png",
             "Scenario runs: true gait, the classifier's online gait (majority + hold filter), and when LINS + VINS "
-            "had VINS on (scans.csv). vins_slam does not write its classified gait; this timeline is vins_infer on "
-            "the same sequence with the same export and the same stream options (stride 20 samples, default filter), "
-            "which is what vins_slam --mode lins+vins computes. A window is classified at its end, so every gait "
-            "switch costs about a window of disagreement.",
+            "had VINS on (scans.csv); the classified gait is the one vins_slam --mode lins+vins used (its gaits.csv). "
+            "A window is classified at its end, so every gait switch costs about a window of disagreement.",
             scans_for=lambda name: os.path.join(run, "runs", name, "lins_vins", "scans.csv"))
         rows += [[html.escape(n), "scenario", fmt(a * 100, 1, " %"), src] for n, _, _, _, _, a, src in drawn]
     else:
-        rep.miss("gait timeline of the scenario runs", "no virtual_imu/scenes/*.gaits.csv")
+        rep.miss("gait timeline of the scenario runs", "no runs/<scene>/lins_vins/gaits.csv")
     if sessions:
         drawn = _gait_timeline_figure(
             rep, sessions, "gait_timeline_sessions.png",

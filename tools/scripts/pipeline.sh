@@ -84,13 +84,10 @@ if have vins_slam; then
 else skip scenarios "vins_slam not built"; fi
 
 echo "== virtual foot IMU and gait timelines for the report"
-# vins_infer on held-out gait sessions covering all four gaits (virtual vs real foot, Fig. 6) and on
-# the scenario sequences (the classifier's online gait; vins_slam does not write it).
+# vins_infer on held-out gait sessions covering all four gaits (virtual vs real foot, Fig. 6); the
+# scenario runs' gait timeline is the gaits.csv vins_slam --mode lins+vins wrote itself.
 if have vins_infer && [ -f "$OUT/models/models.yaml" ]; then
-  step virtual_imu_sessions /usr/bin/python3 "$ROOT/tools/report/run_virtual_imu.py" --bin "$BIN" --run "$OUT" --sessions || true
-  if compgen -G "$OUT/scenes/*/*.h5" > /dev/null; then
-    step gait_timeline_scenes /usr/bin/python3 "$ROOT/tools/report/run_virtual_imu.py" --bin "$BIN" --run "$OUT" --scenes || true
-  fi
+  step virtual_imu_sessions /usr/bin/python3 "$ROOT/tools/report/run_virtual_imu.py" --bin "$BIN" --run "$OUT" || true
 else skip virtual_imu_sessions "vins_infer or $OUT/models/models.yaml missing"; fi
 
 echo "== report"

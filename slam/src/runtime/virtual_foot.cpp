@@ -35,6 +35,7 @@ VirtualFootStream SynthesizeVirtualFoot(const Recording& rec, const std::string&
   out.synth_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   out.gait_spans = static_cast<int>(spans.size());
+  out.gait_timeline_csv = infer::GaitTimelineCsv(classifier.classes(), timeline);
   log::Info("virtual foot IMU: " + std::to_string(out.foot.size()) + " samples, " +
             std::to_string(spans.size()) + " gait spans, " + std::to_string(out.synth_ms) + " ms");
   // Gait per virtual-foot sample from the classified timeline (torso clock = foot clock here),
@@ -55,6 +56,7 @@ FootStrides StridesFromVirtualFoot(const Recording& rec, const std::string& mode
   const VirtualFootStream vf = SynthesizeVirtualFoot(rec, models_dir, options);
   FootStrides out = StridesFromFootStream(vf.foot, vf.gait, ClockMap{}, cfg, where + ":virtual foot");
   out.synth_ms = vf.synth_ms;
+  out.gait_timeline_csv = vf.gait_timeline_csv;
   return out;
 }
 

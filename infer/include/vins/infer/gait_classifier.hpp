@@ -95,4 +95,10 @@ class GaitClassifier {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The gait timeline as CSV, one row per classified window: header
+/// t,gait,p_walk,p_run,p_uphill,p_downhill (t on the torso clock at the window's end; `gait` the
+/// filtered gait, the probabilities the window's own, columns in the fixed gait order).
+/// `classes`: GaitClassifier::classes(), the order of each entry's probs.
+std::string GaitTimelineCsv(const std::vector<Gait>& classes, const std::vector<GaitTimelineEntry>& timeline);
+
 }  // namespace vins::infer

@@ -20,6 +20,7 @@ struct FootStrides {
   double vins_ms = 0;                      ///< [ms] VINS compute (all samples)
   double synth_ms = 0;                     ///< [ms] virtual IMU synthesis (0 for the real foot)
   Eigen::Index samples = 0;
+  std::string gait_timeline_csv;           ///< classified gait timeline (virtual foot only; vins_infer's CSV)
 };
 
 /// Gait per foot sample from the recording's controller events (torso clock), mapped through

@@ -19,6 +19,7 @@ struct VirtualFootStream {
   ImuStream foot;                 ///< synthesized foot IMU at the torso's time stamps
   std::vector<Gait> gait;         ///< classified (filtered) gait per sample
   int gait_spans = 0;             ///< gait changes + 1
+  std::string gait_timeline_csv;  ///< the classifier's timeline (infer::GaitTimelineCsv)
   double synth_ms = 0;            ///< [ms] classifier + virtual IMU compute
 };
 
