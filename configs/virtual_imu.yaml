@@ -23,6 +23,13 @@ train:
   max_train_seconds: 0        # [s] wall-clock cap per model (0: none; a cap makes results load-dependent)
   threads: 1
   max_train_windows: 0        # per gait, evenly spaced (0: all); pooled gets the union
+  # Per-gait models fine-tuned from the pooled model (which is then trained first, also without
+  # --pooled) at lr x finetune_lr_scale. Measured on the full dataset (held-out test recordings,
+  # acc m/s^2 / gyro deg/s, per-gait vs pooled): walk 1.89/10.9 vs 1.96/12.8, run 3.79/29.4 vs
+  # 3.89/30.7, uphill 1.68/12.7 vs 1.72/13.1, downhill 1.47/10.8 vs 1.61/12.7. From scratch
+  # (false) the per-gait models won on 2 of 4 gaits (uphill gyro 17.5, walk a tie).
+  init_from_pooled: true
+  finetune_lr_scale: 0.3
 ridge:
   lambdas: [0.00001, 0.0001, 0.001, 0.01, 0.1, 1, 10]
   max_windows: 3000

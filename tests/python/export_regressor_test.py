@@ -87,6 +87,30 @@ def main():
     digest = hashlib.sha256(open(os.path.join(out, entry["file"]), "rb").read()).hexdigest()
     assert digest == entry["sha256"], (digest, entry)
 
+    # train.init_from_pooled: the per-gait model starts from the pooled model's weights. With a
+    # vanishing fine-tuning rate it stays the pooled model (only batch-norm statistics follow
+    # the gait's windows), so both score nearly the same on the test windows, much closer than
+    # the model trained from scratch above.
+    ft_cfg, ft_out, ft_metrics = (os.path.join(tmp, p) for p in ("ft.yaml", "ft", "ft.json"))
+    with open(ft_cfg, "w") as f:
+        f.write("model: {channels: 8, blocks: 1, kernel: 3, downsample: 2, gru_hidden: 8}\n"
+                "train: {epochs: 2, batch_size: 16, threads: 1, max_train_windows: 64, max_train_seconds: 0,\n"
+                "        init_from_pooled: true, finetune_lr_scale: 1.0e-9}\n"
+                "ridge: {max_windows: 100}\n")
+    r = run([os.path.join(BIN, "vins_train_regressor"), "--config", ft_cfg, "--dataset", ds,
+             "--out", ft_out, "--metrics", ft_metrics, "--gait", "walk"])
+    assert r.returncode == 0, r.stdout
+    ft = json.load(open(ft_metrics))
+    assert ft["training"]["walk"]["init"] == "pooled" and "pooled" in ft["training"], ft["training"]
+    fw = ft["per_gait"]["walk"]
+    for sensor in ("acc", "gyro"):
+        a, b = fw["model"][sensor]["rmse"], fw["pooled"][sensor]["rmse"]
+        scratch = walk["model"][sensor]["rmse"]
+        print(f"{sensor}: fine-tuned {a:.5f} pooled {b:.5f} scratch {scratch:.5f}")
+        assert abs(a - b) <= 0.02 * b and abs(a - b) < 0.25 * abs(scratch - b), (sensor, a, b, scratch)
+    assert os.path.exists(os.path.join(ft_out, "virtual_imu_pooled.pt"))
+    print(f"init_from_pooled: walk starts as the pooled model (acc {fw['model']['acc']['rmse']:.5f})")
+
     bad_out = os.path.join(tmp, "bad")
     r = run(train[:-4] + ["--out", bad_out, "--gait", "trot"])
     assert r.returncode == 2 and "trot" in r.stdout, r.stdout

@@ -3,7 +3,8 @@
 //       --gait walk|run|uphill|downhill|all --out DIR [--pooled] [--resume] [--device cpu]
 //       [--metrics M.json]
 // Writes DIR/virtual_imu_<gait>.pt (TorchScript, normalization and metadata inside),
-// DIR/virtual_imu_pooled.pt with --pooled, the manifest DIR/models.yaml, and M.json:
+// DIR/virtual_imu_pooled.pt with --pooled (or train.init_from_pooled: per-gait models are then
+// fine-tuned from the pooled one), the manifest DIR/models.yaml, and M.json:
 //   per_gait.<gait>.<model|pooled|ridge|mean>.<acc|gyro>.{rmse, m, s, nrmse, rmse_axes}
 //   (acc m/s^2, gyro deg/s) and per_gait.<gait>.stance (zero-velocity detector F1).
 #include <CLI/CLI.hpp>
@@ -72,6 +73,14 @@ nlohmann::json StanceCheck(const torch::Tensor& imu_val, const vt::RegressWindow
                                        test.window(), p));
 }
 
+/// Copies the parameters and buffers of `from` into `to` (same options, so same names).
+void CopyWeights(const vins::models::ResNetGru& from, vins::models::ResNetGru& to) {
+  torch::NoGradGuard no_grad;
+  const auto src_p = from->named_parameters(), src_b = from->named_buffers();
+  for (auto& p : to->named_parameters()) p.value().copy_(src_p[p.key()]);
+  for (auto& b : to->named_buffers()) b.value().copy_(src_b[b.key()]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,8 +138,10 @@ int main(int argc, char** argv) {
       if (cfg.max_train_windows <= 0 || w.size() <= cfg.max_train_windows) return w;
       return w.Index(torch::linspace(0, double(w.size() - 1), cfg.max_train_windows).round().to(torch::kInt64));
     };
+    // `init` (may be null): a trained model whose weights this one starts from (fine-tuning).
     auto train_model = [&](const vt::RegressWindows& tr, const vt::RegressWindows& va,
-                           const std::string& name, nlohmann::json& info, bool per_gait) {
+                           const std::string& name, nlohmann::json& info, bool per_gait,
+                           const vins::models::ResNetGru& init) {
       torch::manual_seed(cfg.train.seed);
       vins::models::ResNetGru model(cfg.model);
       vt::RegressTrainOptions topt = cfg.train;
@@ -138,6 +149,10 @@ int main(int argc, char** argv) {
       // per-gait models together (time cap x4), so the comparison is not one of budgets.
       if (!per_gait && topt.max_train_seconds > 0) topt.max_train_seconds *= vins::kNumGaits;
       model->SetNormalization(in_mean, in_std, out_mean, out_std);
+      if (init) {
+        CopyWeights(init, model);
+        topt.lr *= cfg.finetune_lr_scale;
+      }
       const vt::RegressTrainResult r = vt::TrainRegressor(
           model, per_gait ? subsample(tr) : tr, va, topt, out + "/checkpoint_" + name + ".pt", resume, name);
       vins::models::ExportResNetGru(model, MakeMeta(ds, name, dataset, config),
@@ -147,7 +162,8 @@ int main(int argc, char** argv) {
               {"windows_per_second", r.train_windows_per_second},
               {"stopped_early", r.stopped_early}, {"hit_time_cap", r.hit_time_cap},
               {"resumed", r.resumed},             {"n_train", per_gait ? subsample(tr).size() : tr.size()}, {"n_val", va.size()},
-              {"params", model->NumParameters()}, {"file", "virtual_imu_" + name + ".pt"}};
+              {"params", model->NumParameters()}, {"file", "virtual_imu_" + name + ".pt"},
+              {"init", init ? "pooled" : "scratch"}, {"lr", topt.lr}};
       return model;
     };
 
@@ -159,14 +175,14 @@ int main(int argc, char** argv) {
                  {"stance_gyro_rad_s", cfg.train.stance_gyro_rad_s},
                  {"integral_weight", cfg.train.integral_weight}};
     vins::models::ResNetGru pooled_model{nullptr};
-    if (pooled) {
+    if (pooled || cfg.init_from_pooled) {
       std::vector<vt::RegressWindows> tr, va;
       for (const auto& s : splits) {
         tr.push_back(subsample(s.train));  // the same windows the per-gait models see
         va.push_back(s.val);
       }
       pooled_model = train_model(vt::RegressWindows::Cat(tr), vt::RegressWindows::Cat(va), "pooled",
-                                 j["training"]["pooled"], false);
+                                 j["training"]["pooled"], false, vins::models::ResNetGru{nullptr});
     }
     vt::ManifestSpec spec;
     spec.window = ds.window;
@@ -175,7 +191,8 @@ int main(int argc, char** argv) {
     for (int g : gaits) {
       const std::string name = vins::GaitNames()[static_cast<size_t>(g)];
       const vt::RegressSplits& s = splits[static_cast<size_t>(g)];
-      vins::models::ResNetGru model = train_model(s.train, s.val, name, j["training"][name], true);
+      vins::models::ResNetGru model = train_model(s.train, s.val, name, j["training"][name], true,
+                                                  cfg.init_from_pooled ? pooled_model : vins::models::ResNetGru{nullptr});
       nlohmann::json& pg = j["per_gait"][name];
       const torch::Tensor p_model = vt::PredictRegressor(model, s.test.X);
       pg["model"] = vt::ToJson(vt::EvaluatePrediction(p_model, s.test));

@@ -15,6 +15,8 @@ std::string RegressConfig::Validate() const {
   for (double l : ridge_lambdas)
     if (!(l > 0)) return "ridge.lambdas: " + std::to_string(l) + " must be > 0";
   if (ridge_max_windows < 0) return "ridge.max_windows must be >= 0";
+  if (!(finetune_lr_scale > 0 && finetune_lr_scale <= 1))
+    return "train.finetune_lr_scale = " + std::to_string(finetune_lr_scale) + " must be in (0, 1]";
   if (stance_window < 1) return "stance_detector.window = " + std::to_string(stance_window) + " must be >= 1";
   return {};
 }
@@ -67,6 +69,8 @@ RegressConfig LoadRegressConfig(const std::string& path, HugadbConfig* hugadb) {
     t.Read("max_train_seconds", c.train.max_train_seconds);
     t.Read("threads", c.train.threads);
     t.Read("max_train_windows", c.max_train_windows);
+    t.Read("init_from_pooled", c.init_from_pooled);
+    t.Read("finetune_lr_scale", c.finetune_lr_scale);
     t.Finish();
   }
   {

@@ -16,6 +16,11 @@ struct RegressConfig {
   std::vector<double> ridge_lambdas{1e-2, 1e-1, 1, 10, 100};  ///< grid, per standardized feature
   int64_t ridge_max_windows = 3000;     ///< training windows the ridge fit uses (0: all)
   int stance_window = 9;                ///< [samples] stance detector moving average
+  /// Per-gait models start from the pooled model's weights (transfer learning: the pooled model
+  /// sees ~4x the windows; each gait then specializes), trained with lr x finetune_lr_scale.
+  /// Needs the pooled model, which vins_train_regressor then trains even without --pooled.
+  bool init_from_pooled = false;
+  double finetune_lr_scale = 0.3;
 
   std::string Validate() const;
 };
