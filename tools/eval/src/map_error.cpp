@@ -101,13 +101,9 @@ void WritePcd(const std::string& path, const std::vector<Eigen::Vector3f>& point
   out.Commit();
 }
 
-MapErrorResult MapError(const std::vector<Eigen::Vector3f>& map, const lidar_sim::Scene& scene,
-                        std::size_t max_points) {
+MapErrorResult DistanceStats(std::vector<double> d) {
   MapErrorResult r;
-  if (map.empty()) return r;
-  const std::size_t step = std::max<std::size_t>(1, (map.size() + max_points - 1) / max_points);
-  std::vector<double> d;
-  for (std::size_t i = 0; i < map.size(); i += step) d.push_back(scene.Distance(map[i].cast<double>()));
+  if (d.empty()) return r;
   double s2 = 0, s = 0;
   for (double x : d) { s2 += x * x; s += x; }
   r.points = d.size();
@@ -116,6 +112,19 @@ MapErrorResult MapError(const std::vector<Eigen::Vector3f>& map, const lidar_sim
   std::nth_element(d.begin(), d.begin() + static_cast<long>(0.95 * (d.size() - 1)), d.end());
   r.p95_m = d[static_cast<std::size_t>(0.95 * (d.size() - 1))];
   return r;
+}
+
+std::size_t MapSubsampleStep(std::size_t points, std::size_t max_points) {
+  return std::max<std::size_t>(1, (points + max_points - 1) / max_points);
+}
+
+MapErrorResult MapError(const std::vector<Eigen::Vector3f>& map, const lidar_sim::Scene& scene,
+                        std::size_t max_points) {
+  if (map.empty()) return {};
+  const std::size_t step = MapSubsampleStep(map.size(), max_points);
+  std::vector<double> d;
+  for (std::size_t i = 0; i < map.size(); i += step) d.push_back(scene.Distance(map[i].cast<double>()));
+  return DistanceStats(std::move(d));
 }
 
 }  // namespace vins::eval

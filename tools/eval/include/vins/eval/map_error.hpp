@@ -22,6 +22,11 @@ struct MapErrorResult {
   std::size_t points = 0;  ///< points evaluated (subsampled to at most max_points)
 };
 
+/// RMSE, mean and 95th percentile (nearest rank below) of the distances d [m].
+MapErrorResult DistanceStats(std::vector<double> d);
+/// The stride of MapError's subsample: every step-th point, at most max_points.
+std::size_t MapSubsampleStep(std::size_t points, std::size_t max_points);
+
 MapErrorResult MapError(const std::vector<Eigen::Vector3f>& map, const lidar_sim::Scene& scene,
                         std::size_t max_points = 200000);
 
