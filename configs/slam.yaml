@@ -65,6 +65,14 @@ fusion:
     multi_direction_always: true     # >= 2 degenerate directions trigger regardless of travel
     on_scans: 2                      # hysteresis [scans]
     off_scans: 10
+  virtual_imu:                       # lins+vins: when the virtual foot IMU and its VINS are computed
+    on_demand: true                  # only while the switch is on (false: whole torso stream up front)
+    warmup_s: 6                      # [s] torso history synthesized when it switches on (> latency + window)
+    chunk_s: 0.5                     # [s] extension step
+    idle_off_s: 10                   # [s] kept running after the switch went off (quick re-triggers stay warm)
+    horizon_s: 60                    # [s] VINS rerun span per extension: bounded cost. Measured, default-seed
+                                     # corridor / court / campus, lins+vins: horizon 60 s 6.7 % / 3.3 m / 0.35 m;
+                                     # whole segment 6.8 % / 4.1 m; 8 s 10.0 % / 9.8 m (too young a filter)
   constraint:
     subspace_ratio: 0.15             # eigenvalues below ratio * lambda_max (= the eq. 2 flag's threshold)
                                      # are the directions VINS constrains; LiDAR is remapped along them

@@ -136,6 +136,8 @@ int main(int argc, char** argv) {
       if (lins.status() == vins::lins::LinsStatus::kFailed) break;
     }
 
+    fusion_mode.Finish();
+
     // Anchor: "a run starts at the true pose" -- the estimate's frame is placed onto the truth
     // by the true pose at the first estimated pose.
     Eigen::Isometry3d T_w_est = Eigen::Isometry3d::Identity();
@@ -228,7 +230,7 @@ int main(int argc, char** argv) {
     if (fusion_mode.fusion) {
       const auto& fs = fusion_mode.strides;
       j["fusion"] = {{"description", fusion_mode.description},
-                     {"strides", fs.strides.size()},
+                     {"strides", fusion_mode.fusion->track().size()},
                      {"vins_active_fraction", tracked ? static_cast<double>(vins_active_scans) / tracked : 0.0},
                      {"switches", fusion_mode.fusion->switches()},
                      {"foot_to_torso_offset_s", fs.foot_to_torso.offset_s},
@@ -238,6 +240,14 @@ int main(int argc, char** argv) {
                      {"vins_ms_total", fs.vins_ms},
                      {"virtual_imu_ms_per_scan", tracked ? fs.synth_ms / tracked : 0.0},
                      {"vins_ms_per_scan", tracked ? fs.vins_ms / tracked : 0.0}};
+      if (fusion_mode.on_demand) {  // lins+vins: what share of the torso stream was synthesized
+        const auto& od = fusion_mode.on_demand->stats();
+        j["fusion"]["virtual_imu_on_demand"] = true;
+        j["fusion"]["virtual_imu_segments"] = od.segments;
+        j["fusion"]["virtual_imu_fraction"] =
+            od.torso_samples ? static_cast<double>(od.synthesized_samples) / od.torso_samples : 0.0;
+        j["fusion"]["vins_runs"] = od.vins_runs;
+      }
     }
     vins::log::Info("vins_slam: " + std::to_string(tracked) + " scans, " + std::to_string(mean) + " ms mean, " +
               std::to_string(p95) + " ms p95, degenerate " + std::to_string(degenerate) + ", status " +

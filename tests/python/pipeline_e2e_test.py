@@ -193,6 +193,13 @@ def run_pipeline(out):
         slam = json.load(open(os.path.join(run, "slam.json")))
         ev = json.load(open(os.path.join(run, "eval.json")))
         results[mode] = (ev["relative_error_pct"], slam["degenerate_fraction"])
+        if mode == "lins+vins":  # the shipped config computes the virtual foot only while fused
+            fu = slam.get("fusion", {})
+            frac = fu.get("virtual_imu_fraction", -1)
+            print(f"corridor lins+vins: virtual IMU on demand, {frac:.3f} of the torso stream synthesized, "
+                  f"{fu.get('virtual_imu_segments')} segment(s), VINS active {fu.get('vins_active_fraction', 0):.3f}")
+            check(fu.get("virtual_imu_on_demand") is True and 0 < frac <= 1.0,
+                  f"corridor lins+vins: virtual IMU not on demand or fraction {frac} outside (0, 1]: {fu}")
         print(f"corridor {mode:10s} relative error {ev['relative_error_pct']:6.1f} %  ATE {ev['ate_rmse_m']:6.2f} m  "
               f"distance {ev['distance_m']:5.1f} m  degenerate {slam['degenerate_fraction']:.3f}  {slam['status']}")
 

@@ -104,6 +104,23 @@ TEST(StrideVelocityTrack, IsCausalAndAgesOut) {
   EXPECT_FALSE(track.Query(5.0 + 2.5, 2.0, 3.0, s, vz));  // last stride ended 2.5 s before
 }
 
+TEST(StrideVelocityTrack, ReplaceFromSwapsOnlyTheRecomputedSegment) {
+  // On demand: a stretch from t = 2.2 s recomputed with more data replaces the strides that
+  // end in it, keeps the earlier ones, and the track stays ordered by end time.
+  StrideVelocityTrack track(Strides(1.0, 0.5, 8));  // strides end at 0.5 ... 4.0 s
+  std::vector<ins::StrideResult> seg = Strides(2.0, 0.5, 7);
+  for (auto& r : seg) { r.t_begin += 2.5; r.t_end += 2.5; }  // 2.5-3.0 ... 5.5-6.0 s at 2 m/s
+  track.ReplaceFrom(2.2, seg);
+  EXPECT_EQ(track.size(), 4u + 7u);  // 0.5 ... 2.0 kept; 2.5 ... 4.0 (ending after 2.2) replaced
+  double s = 0, vz = 0;
+  ASSERT_TRUE(track.Query(2.4, 2.0, 3.0, s, vz));
+  EXPECT_NEAR(s, 1.0, 1e-12);  // before the stretch: the old strides
+  ASSERT_TRUE(track.Query(3.1, 2.0, 3.0, s, vz));
+  EXPECT_NEAR(s, 2.0, 1e-12);  // inside: the recomputed ones only
+  ASSERT_TRUE(track.Query(6.0, 2.0, 3.0, s, vz));
+  EXPECT_NEAR(s, 2.0, 1e-12);
+}
+
 TEST(StrideVelocityTrack, WindowAveragesDistanceOverTimeNotPerStrideSpeeds) {
   // A detector that splits every stride into a slow long piece and a fast short piece.
   std::vector<ins::StrideResult> v;

@@ -33,6 +33,15 @@ FusionConfig ParseFusionConfig(YamlMap& fusion) {
   k.Read("huber_k", c.constraint.huber_k);
   k.Read("heading_jacobian", c.constraint.heading_jacobian);
   k.Finish();
+  if (fusion.Has("virtual_imu")) {
+    YamlMap v = fusion.Child("virtual_imu");
+    v.Read("on_demand", c.virtual_imu.on_demand);
+    v.Read("warmup_s", c.virtual_imu.warmup_s);
+    v.Read("chunk_s", c.virtual_imu.chunk_s);
+    v.Read("idle_off_s", c.virtual_imu.idle_off_s);
+    v.Read("horizon_s", c.virtual_imu.horizon_s);
+    v.Finish();
+  }
   const std::filesystem::path dir = std::filesystem::path(fusion.file()).parent_path();
   auto resolve = [&](const std::string& key, std::string& value) {
     if (!fusion.Read(key, value)) return;
@@ -66,6 +75,7 @@ bool VinsFusion::Linearize(const lins::NavState& x, const lins::DegeneracyResult
     rec.active = switch_.Update(degeneracy, dims, x.v_w);
     rec.trigger = switch_.last_trigger();
     log_.push_back(rec);
+    if (source_) source_(x.t, rec.active, track_);
     constraint_.BeginScan(rec.active);
   }
   const bool used = constraint_.Linearize(x, degeneracy, out);

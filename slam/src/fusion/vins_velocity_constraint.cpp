@@ -26,6 +26,16 @@ StrideVelocityTrack::StrideVelocityTrack(std::vector<ins::StrideResult> strides)
             [](const auto& a, const auto& b) { return a.t_end < b.t_end; });
 }
 
+void StrideVelocityTrack::ReplaceFrom(double t_from, std::vector<ins::StrideResult> strides) {
+  strides_.erase(std::remove_if(strides_.begin(), strides_.end(),
+                                [&](const ins::StrideResult& s) { return s.t_end > t_from; }),
+                 strides_.end());
+  strides_.insert(strides_.end(), std::make_move_iterator(strides.begin()),
+                  std::make_move_iterator(strides.end()));
+  std::sort(strides_.begin(), strides_.end(),
+            [](const auto& a, const auto& b) { return a.t_end < b.t_end; });
+}
+
 bool StrideVelocityTrack::Query(double t, double max_age_s, double max_stride_s,
                                 double& speed_xy, double& v_z, double window_s) const {
   auto it = std::upper_bound(strides_.begin(), strides_.end(), t,

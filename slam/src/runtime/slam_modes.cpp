@@ -36,16 +36,43 @@ FusionMode SetupFusionMode(const std::string& mode, const FusionModeInputs& in) 
                     std::to_string(m.strides.strides.size()) + " strides";
   } else if (mode == "lins+vins") {
     if (in.models_dir.empty()) throw InputError("--models", "", "mode lins+vins needs --models DIR");
-    VirtualFootOptions vo;
-    vo.threads = in.threads;
-    m.strides = StridesFromVirtualFoot(*in.recording, in.models_dir, nav, vo, where);
-    m.description = "VINS on the virtual foot IMU from " + in.models_dir + ", " +
-                    std::to_string(m.strides.strides.size()) + " strides";
+    if (fcfg.virtual_imu.on_demand) {
+      OnDemandOptions od;
+      od.threads = in.threads;
+      od.warmup_s = fcfg.virtual_imu.warmup_s;
+      od.chunk_s = fcfg.virtual_imu.chunk_s;
+      od.idle_off_s = fcfg.virtual_imu.idle_off_s;
+      od.horizon_s = fcfg.virtual_imu.horizon_s;
+      m.on_demand = std::make_unique<OnDemandVirtualFoot>(*in.recording, in.models_dir, nav, od, where);
+      m.description = "VINS on the virtual foot IMU from " + in.models_dir +
+                      ", computed while the fusion is on (warm-up " + std::to_string(od.warmup_s) + " s)";
+    } else {
+      VirtualFootOptions vo;
+      vo.threads = in.threads;
+      m.strides = StridesFromVirtualFoot(*in.recording, in.models_dir, nav, vo, where);
+      m.description = "VINS on the virtual foot IMU from " + in.models_dir + ", " +
+                      std::to_string(m.strides.strides.size()) + " strides (whole stream up front)";
+    }
   } else {
     throw InputError("--mode", mode, "not a fusion mode");
   }
   m.fusion = std::make_unique<fusion::VinsFusion>(fcfg, fusion::StrideVelocityTrack(m.strides.strides));
+  if (m.on_demand) {
+    OnDemandVirtualFoot* od = m.on_demand.get();
+    m.fusion->SetStrideSource([od](double t, bool active, fusion::StrideVelocityTrack& track) {
+      od->Update(t, active, track);
+    });
+  }
   return m;
+}
+
+void FusionMode::Finish() {
+  if (!on_demand) return;
+  const OnDemandStats& s = on_demand->stats();
+  strides.synth_ms = s.synth_ms;
+  strides.vins_ms = s.vins_ms;
+  strides.samples = s.synthesized_samples;
+  strides.gait_timeline_csv = on_demand->GaitTimelineCsv();
 }
 
 }  // namespace vins::runtime

@@ -12,6 +12,8 @@ std::string AlignmentConfig::IsValid() const {
   if (!(window_s > 0)) return "alignment.window_s must be > 0";
   if (!(search_s >= window_s)) return "alignment.search_s must be >= window_s";
   if (!(max_gyro_radps > 0) || !(max_acc_std_mps2 > 0)) return "alignment limits must be > 0";
+  if (mode != "still" && mode != "stance") return "alignment.mode '" + mode + "' must be still or stance";
+  if (!(stance_sigma_att_rad > 0)) return "alignment.stance_sigma_att_rad must be > 0";
   return {};
 }
 
@@ -96,6 +98,34 @@ AlignmentResult AlignFromStill(const ImuStream& imu, const AlignmentConfig& conf
     << config.max_gyro_radps << " or |acc| std " << best_std << " m/s^2 > "
     << config.max_acc_std_mps2 << ")";
   throw InputError(where, "imu", m.str());
+}
+
+bool AlignFromStance(const ImuStream& imu, const std::vector<std::uint8_t>& stance,
+                     const AlignmentConfig& config, double rate_hz, AlignmentResult& out) {
+  const Eigen::Index n = std::min<Eigen::Index>(imu.size(), static_cast<Eigen::Index>(stance.size()));
+  const Eigen::Index W = std::max<Eigen::Index>(2, std::lround(config.window_s * rate_hz));
+  Eigen::Index k = 0;
+  while (k < n) {
+    if (!stance[static_cast<size_t>(k)]) { ++k; continue; }
+    Eigen::Index e = k;
+    while (e < n && stance[static_cast<size_t>(e)]) ++e;
+    if (e - k >= W) {
+      const Eigen::Vector3d f = imu.acc.middleRows(k, e - k).colwise().mean().transpose();
+      if (f.norm() > 8.8 && f.norm() < 10.8) {
+        out = AlignmentResult{};
+        out.begin = k;
+        out.end = e;
+        out.still_end = e;
+        out.mean_f_b = f;
+        out.g_measured_mps2 = f.norm();
+        out.q_w_b = RollPitchFromGravity(f);
+        out.z_axis_up = f.z() > 0;
+        return true;
+      }
+    }
+    k = e;
+  }
+  return false;
 }
 
 }  // namespace vins::ins

@@ -58,6 +58,8 @@ NavigatorConfig ParseNavigatorConfig(YamlMap& root) {
     a.Read("max_gyro_radps", c.alignment.max_gyro_radps);
     a.Read("max_acc_std_mps2", c.alignment.max_acc_std_mps2);
     a.Read("gyro_bias_from_still", c.alignment.gyro_bias_from_still);
+    a.Read("mode", c.alignment.mode);
+    a.Read("stance_sigma_att_rad", c.alignment.stance_sigma_att_rad);
     a.Finish();
   }
   {

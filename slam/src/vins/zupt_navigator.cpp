@@ -63,18 +63,35 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
   }
   ZuptResult out;
   out.median_rate_hz = CheckSampleRate(foot.t, config.rate_hz, config.rate_tolerance, where);
-  out.alignment = AlignFromStill(foot, config.alignment, config.rate_hz, where);
   out.detection = DetectStance(foot, gait, config.detector, config.rate_hz, where);
+  const bool from_stance = config.alignment.FromStance();
+  if (!from_stance) {
+    out.alignment = AlignFromStill(foot, config.alignment, config.rate_hz, where);
+  } else if (!AlignFromStance(foot, out.detection.stance, config.alignment, config.rate_hz, out.alignment)) {
+    if (options.allow_unaligned) {
+      out.aligned = false;
+      return out;
+    }
+    throw InputError(where, "imu", "no detected stance of " + std::to_string(config.alignment.window_s) +
+                                       " s with a gravity-sized specific force to align on");
+  }
 
   GravityModel gravity;
-  gravity.g_mps2 = config.gravity_mps2 > 0 ? config.gravity_mps2 : out.alignment.g_measured_mps2;
+  // A stance's mean |f| carries centripetal terms of the turning calf: gravity is assumed there.
+  const double g_measured = from_stance ? GravityModel{}.g_mps2 : out.alignment.g_measured_mps2;
+  gravity.g_mps2 = config.gravity_mps2 > 0 ? config.gravity_mps2 : g_measured;
   out.g_used_mps2 = gravity.g_mps2;
-  Eskf filter(config.noise, config.init, gravity);
+  EskfInit init = config.init;
+  if (from_stance) init.sigma_att_rad = std::max(init.sigma_att_rad, config.alignment.stance_sigma_att_rad);
+  Eskf filter(config.noise, init, gravity);
   filter.state().q_w_b = out.alignment.q_w_b;
-  if (config.alignment.gyro_bias_from_still) filter.state().bg_b = out.alignment.mean_omega_b;
+  if (config.alignment.gyro_bias_from_still && !from_stance) filter.state().bg_b = out.alignment.mean_omega_b;
 
   const Eigen::Index n = foot.size();
-  const Eigen::Index k0 = out.alignment.begin;
+  // Still start: from the still window's first sample (still samples are ZUPT-corrected).
+  // Stance start: from the stance's middle, where the calf has the stance's mean attitude.
+  const Eigen::Index k0 =
+      from_stance ? (out.alignment.begin + out.alignment.end) / 2 : out.alignment.begin;
   if (options.store_samples) out.samples.resize(static_cast<size_t>(n));
   auto store = [&](Eigen::Index k) {
     if (!options.store_samples) return;
@@ -92,8 +109,11 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
   size_t next_onset = 0;
   while (next_onset < onsets.size() && onsets[next_onset] <= k0) ++next_onset;
   struct OnsetState { Eigen::Index k; double t; Eigen::Vector3d p; double yaw; };
-  OnsetState last{k0, foot.t[k0], filter.state().p_w, YawOf(filter.state().q_w_b)};
-  bool have_last = true;  // the still start is the first stance
+  // The still start is the first stance. A stance start is too: the foot has not moved since
+  // the stance's onset, where its first stride therefore begins.
+  const Eigen::Index k_first = from_stance ? out.alignment.begin : k0;
+  OnsetState last{k_first, foot.t[k_first], filter.state().p_w, YawOf(filter.state().q_w_b)};
+  bool have_last = true;
 
   const int step = config.covariance_step;
   const double dt_nominal = 1.0 / config.rate_hz;

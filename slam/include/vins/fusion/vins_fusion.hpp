@@ -4,6 +4,7 @@
 // does, the stride-velocity constraint (vins_velocity_constraint.hpp) enters the iterated
 // update along the degenerate directions only. Installed on LinsOdometry as its
 // ExternalConstraint; the switch is evaluated once per scan, at the first iteration.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,8 +14,18 @@
 
 namespace vins::fusion {
 
+/// When the virtual foot IMU is computed (mode lins+vins; runtime/on_demand_virtual_foot.hpp).
+struct VirtualImuCompute {
+  bool on_demand = true;     ///< only while the switch is on (false: the whole stream up front)
+  double warmup_s = 6.0;     ///< [s] torso history synthesized when it switches on
+  double chunk_s = 0.5;      ///< [s] extension step
+  double idle_off_s = 10.0;  ///< [s] kept running this long after the switch went off
+  double horizon_s = 60.0;   ///< [s] VINS rerun span (runtime/on_demand_virtual_foot.hpp)
+};
+
 struct FusionConfig {
   SwitchConfig activation;
+  VirtualImuCompute virtual_imu;
   VelocityConstraintConfig constraint;
   std::string vins_config;        ///< VINS (foot navigator) config file, relative to this file
   std::string virtual_vins_config;  ///< VINS config for the virtual foot (default: vins_config)
@@ -44,6 +55,11 @@ class VinsFusion : public lins::ExternalConstraint {
   /// The record of the scan whose state time is t (nullptr if that scan never reached VINS).
   const FusionScanLog* Find(double t) const;
   int switches() const { return switch_.switches(); }
+  /// Called once per scan, after the switch decided (t: the scan's state time): an on-demand
+  /// stride source computes VINS only while it is needed and updates the track here.
+  using StrideSource = std::function<void(double t, bool active, StrideVelocityTrack& track)>;
+  void SetStrideSource(StrideSource source) { source_ = std::move(source); }
+  const StrideVelocityTrack& track() const { return track_; }
 
  private:
   FusionConfig cfg_;
@@ -51,6 +67,7 @@ class VinsFusion : public lins::ExternalConstraint {
   FusionSwitch switch_;
   VinsVelocityConstraint constraint_;
   std::vector<FusionScanLog> log_;
+  StrideSource source_;
 };
 
 }  // namespace vins::fusion

@@ -57,6 +57,9 @@ class StrideVelocityTrack {
   bool Query(double t, double max_age_s, double max_stride_s, double& speed_xy, double& v_z,
              double window_s = 0.0) const;
   std::size_t size() const { return strides_.size(); }
+  /// On-demand VINS (runtime/on_demand_virtual_foot.hpp): the strides that end after t_from
+  /// are replaced by `strides` (a stretch from t_from recomputed with more data).
+  void ReplaceFrom(double t_from, std::vector<ins::StrideResult> strides);
 
  private:
   std::vector<ins::StrideResult> strides_;

@@ -7,7 +7,9 @@
 // Heading is unobservable from a foot IMU and set to zero.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "vins/data/imu_stream.hpp"
 
@@ -19,6 +21,14 @@ struct AlignmentConfig {
   double max_gyro_radps = 0.05;   ///< [rad/s] mean |omega| in a still window
   double max_acc_std_mps2 = 0.1;  ///< [m/s^2] std of |f| in a still window
   bool gyro_bias_from_still = false;  ///< initialize b_g with the mean gyro of the whole still period
+  /// `still`: align on a still period (above). `stance`: align on the first detected stance of
+  /// at least window_s (a stream that starts mid-walk, e.g. the virtual foot switched on when
+  /// LiDAR degenerates): roll/pitch from the stance's mean specific force, gravity magnitude
+  /// assumed (9.80665 unless gravity_mps2 is set; a stance's |f| carries centripetal terms),
+  /// no gyro bias estimate, and the attitude prior widened to stance_sigma_att_rad.
+  std::string mode = "still";
+  double stance_sigma_att_rad = 0.05;  ///< [rad] initial attitude sigma of a stance alignment
+  bool FromStance() const { return mode == "stance"; }
   std::string IsValid() const;
 };
 
@@ -39,5 +49,11 @@ Eigen::Quaterniond RollPitchFromGravity(const Eigen::Vector3d& mean_f_b);
 /// there is none, or when the accelerometer is evidently not in m/s^2 (e.g. in g).
 AlignmentResult AlignFromStill(const ImuStream& imu, const AlignmentConfig& config,
                                double rate_hz, const std::string& where);
+
+/// Aligns on the first stance run (stance[k] != 0) of at least config.window_s whose mean
+/// specific force is gravity-sized (8.8-10.8 m/s^2); begin/end/still_end bound that run.
+/// False when there is none (the caller decides whether that is an error).
+bool AlignFromStance(const ImuStream& imu, const std::vector<std::uint8_t>& stance,
+                     const AlignmentConfig& config, double rate_hz, AlignmentResult& out);
 
 }  // namespace vins::ins

@@ -1,5 +1,5 @@
 #pragma once
-// The VINS of seed 000 sec. 3.2.2 on one foot IMU stream: still-start alignment, strapdown
+// The VINS of seed 000 sec. 3.2.2 on one foot IMU stream: still-start (or first-stance) alignment, strapdown
 // mechanization, gait-switched zero-velocity detection, and an ESKF corrected by ZUPT (and
 // optionally zero angular rate) at every stance sample. Offline over a whole stream.
 #include <Eigen/Core>
@@ -47,6 +47,7 @@ struct NavSample {
 };
 
 struct ZuptResult {
+  bool aligned = true;               ///< false only with RunOptions::allow_unaligned (no strides then)
   AlignmentResult alignment;
   StanceDetection detection;
   std::vector<NavSample> samples;    ///< one per input sample (empty if not stored)
@@ -59,6 +60,9 @@ struct ZuptResult {
 
 struct RunOptions {
   bool store_samples = true;
+  /// Stance alignment only: a stream with no stance to align on yet returns aligned = false
+  /// (on-demand runtime: the segment is too young) instead of throwing.
+  bool allow_unaligned = false;
 };
 
 /// Median sample rate of a stream [Hz]; throws InputError when it differs from `rate_hz` by

@@ -9,6 +9,7 @@
 
 #include "vins/fusion/vins_fusion.hpp"
 #include "vins/runtime/foot_strides.hpp"
+#include "vins/runtime/on_demand_virtual_foot.hpp"
 
 namespace vins::runtime {
 
@@ -24,8 +25,11 @@ struct FusionModeInputs {
 struct FusionMode {
   fusion::FusionConfig config;                 ///< the slam config's `fusion` section
   std::unique_ptr<fusion::VinsFusion> fusion;  ///< install with LinsOdometry::SetExternalConstraint
-  FootStrides strides;
+  FootStrides strides;    ///< up front; on demand: filled by Finish()
+  std::unique_ptr<OnDemandVirtualFoot> on_demand;  ///< lins+vins with fusion.virtual_imu.on_demand
   std::string description;
+  /// After the run: the on-demand source's compute, strides and gait timeline into `strides`.
+  void Finish();
 };
 
 /// Builds the VINS side of a fusion mode: parses the `fusion` section and the VINS config it
