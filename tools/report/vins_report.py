@@ -537,6 +537,10 @@ def section_scene_tables(rep, run, runs):
         ["campus", "map RMSE", fmt(PAPER["campus_map_rmse_m"]["lins"] * 100, 1, " cm"),
          fmt(PAPER["campus_map_rmse_m"]["lins_vins"] * 100, 2, " cm")] +
         [cell("campus", m, "map_rmse_m", 1, 100.0, " cm") for m in MODES],
+        # Drift-free variant (vins_eval map_rmse_local_m: 20 m cubes aligned one by one); the
+        # paper does not define its map RMSE, so both are shown.
+        ["campus", "map RMSE, 20 m cubes aligned", "–", "–"] +
+        [cell("campus", m, "map_rmse_local_m", 1, 100.0, " cm") for m in MODES],
         ["all", "classifier test accuracy", '<td colspan="2">' + fmt(PAPER["classifier_accuracy"] * 100, 1, " %") + "</td>",
          '<td colspan="3">' + fmt(acc * 100 if isinstance(acc, (int, float)) else None, 2, " %") + "</td>"],
     ]
