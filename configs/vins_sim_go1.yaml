@@ -24,6 +24,10 @@
 rate_hz: 200
 rate_tolerance: 0.1
 nominal_dt: false
+gyro_samples: point    # the simulated ICM-20948 reports instantaneous (low-passed) rates: trapezoid per interval.
+                       # Sampled as the interval's rate, the attitude leads half a sample and strides come out
+                       # short: stride length / true, default seed, corridor 0.980 -> 1.001, court 0.978 -> 0.997;
+                       # route with the sensor errors off 0.987 -> 1.000 (route end error is yaw-bound, unchanged)
 gravity_mps2: 0
 zero_angular_rate: false
 covariance_step: 4

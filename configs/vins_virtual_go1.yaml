@@ -18,6 +18,10 @@
 rate_hz: 200
 rate_tolerance: 0.1
 nominal_dt: false
+gyro_samples: interval # unlike the sensor (configs/vins_sim_go1.yaml): measured on the default-seed corridor, the
+                       # virtual foot's stride length / true is 0.987 as interval, 0.985 as point samples (the
+                       # model's smooth output has no half-sample lead to undo); lins+vins corridor / court /
+                       # campus 5.2 % / 4.2 m / 0.17 m as interval, 5.5 % / 3.9 m / 0.32 m as point
 gravity_mps2: 0
 zero_angular_rate: false
 covariance_step: 4

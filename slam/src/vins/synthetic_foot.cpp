@@ -86,7 +86,7 @@ SyntheticFoot MakeSyntheticFoot(const SyntheticFootConfig& c) {
   for (Eigen::Index k = 0; k < n; ++k) {
     const double t = k * dt;
     const Kin now = Evaluate(c, t);
-    const Kin mid = Evaluate(c, t - 0.5 * dt);
+    const Kin mid = c.point_samples ? now : Evaluate(c, t - 0.5 * dt);
     out.imu.t[k] = t;
     const Eigen::Vector3d w_b = mid.q.conjugate() * mid.w_w;
     const Eigen::Vector3d f_b = now.q.conjugate() * (mid.a - g_w);

@@ -40,6 +40,13 @@ NavigatorConfig ParseNavigatorConfig(YamlMap& root) {
   root.Read("rate_hz", c.rate_hz);
   root.Read("rate_tolerance", c.rate_tolerance);
   root.Read("nominal_dt", c.nominal_dt);
+  {
+    std::string conv = "interval";
+    root.Read("gyro_samples", conv);
+    if (conv != "interval" && conv != "point")
+      root.Fail("gyro_samples", "'" + conv + "' must be interval or point");
+    c.gyro_point_samples = conv == "point";
+  }
   root.Read("gravity_mps2", c.gravity_mps2);
   root.Read("zero_angular_rate", c.zero_angular_rate);
   root.Read("covariance_step", c.covariance_step);

@@ -121,9 +121,12 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
     const double dt = config.nominal_dt ? dt_nominal : foot.t[k] - foot.t[k - 1];
     const Eigen::Vector3d f_b = foot.acc.row(k).transpose();
     const Eigen::Vector3d w_b = foot.gyro.row(k).transpose();
+    // The interval's rate (NavigatorConfig::gyro_point_samples): trapezoid of point samples.
+    const Eigen::Vector3d w_interval =
+        config.gyro_point_samples ? Eigen::Vector3d(0.5 * (w_b + foot.gyro.row(k - 1).transpose())) : w_b;
     const bool boundary = step == 1 || (k % step) == 0;
-    if (step == 1) filter.Predict(f_b, w_b, dt);
-    else filter.PredictStateOnly(f_b, w_b, dt);
+    if (step == 1) filter.Predict(f_b, w_interval, dt);
+    else filter.PredictStateOnly(f_b, w_interval, dt);
     if (boundary) {
       if (step > 1) filter.PropagateAccumulated();
       if (out.detection.stance[static_cast<size_t>(k)]) {

@@ -26,6 +26,9 @@ struct SyntheticFootConfig {
   double pitch_rad = 0.6;      ///< [rad] swing pitch amplitude
   double turn_rad = 0.05;      ///< [rad] heading change per stride
   double g_mps2 = 9.80665;
+  /// true: a MEMS-like IMU that reports the instantaneous values at t_k (gyro and specific force
+  /// at t_k) instead of the interval-matched samples above (NavigatorConfig::gyro_point_samples).
+  bool point_samples = false;
   /// Mounting: body->foot-frame rotation of the sensor (e.g. z down: rotation by pi about x).
   Eigen::Quaterniond q_foot_sensor = Eigen::Quaterniond::Identity();
 };

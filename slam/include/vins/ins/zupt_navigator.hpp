@@ -21,6 +21,15 @@ struct NavigatorConfig {
   double rate_hz = 200;              ///< [Hz] expected sample rate of the foot IMU
   double rate_tolerance = 0.1;       ///< relative deviation of the median rate allowed
   bool nominal_dt = false;           ///< integrate with 1/rate_hz (PyShoe) instead of the time stamps
+  /// How a gyro sample relates to the interval (t_{k-1}, t_k] the mechanization integrates over
+  /// (strapdown.hpp takes one rate per interval, meant at its mid time):
+  ///  * interval: the sample already is that rate (a sensor that outputs averaged increments);
+  ///  * point: the sample is the instantaneous rate at t_k (a MEMS gyro read through its digital
+  ///    low-pass), so the interval's rate is the trapezoid (w_{k-1} + w_k) / 2. Using a point
+  ///    sample as the interval's rate leads the attitude by half a sample; on a calf that pitches
+  ///    ~6 rad/s in swing this tilts gravity into the stride and shortens it by 1.3 % (simulated
+  ///    foot with its sensor errors off; 2 % with them on), see configs/vins_sim_go1.yaml.
+  bool gyro_point_samples = false;
   double gravity_mps2 = 0;           ///< [m/s^2] gravity; 0: measured during alignment
   AlignmentConfig alignment;
   EskfNoise noise;
