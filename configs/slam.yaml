@@ -46,6 +46,10 @@ lins:
     min_incidence: 0.6           # |n^T r| clamp: grazing returns weigh at most 1/0.6^2
     remap: true                  # Zhang's solution remapping along the degenerate direction(s) ...
     remap_ratio: 0.05            # ... whose eigenvalue is below this fraction of lambda_max
+    remap_update: false          # also keep the LiDAR from moving p, v along them via correlations (degeneracy.hpp).
+                                 # Measured, default seed, on / off: corridor lins+vins 3.1 / 5.2 %, lins+foot
+                                 # 1.9 / 3.1 %; campus lins 0.27 / 0.31 m but lins+vins 0.67 / 0.17 m; off until
+                                 # the campus loss is understood (README "Fusion")
     zhang_threshold: 80          # smallest translational eigenvalue of J^T J [1/m^2]
   failure:
     min_correspondences: 30

@@ -29,5 +29,37 @@ TEST(LinsCorridor, DegenerateAlongTheAxis) {
   EXPECT_GE(aligned, 0.9 * n);
 }
 
+/// |est - true| of the distance travelled along the corridor axis (world x), `after_s` after
+/// the first estimated pose.
+double AxisLag(const testing::Run& run, double after_s) {
+  const double t0 = run.est.front().t;
+  const eval::StampedPose* last = &run.est.front();
+  for (const auto& p : run.est)
+    if (p.t <= t0 + after_s) last = &p;
+  const double est = last->p_w.x() - run.est.front().p_w.x();
+  const double truth = eval::Interpolate(run.truth, last->t).p_w.x() - eval::Interpolate(run.truth, t0).p_w.x();
+  return std::abs(est - truth);
+}
+
+TEST(LinsCorridor, RemappingTheUpdateKeepsTheLidarFromHoldingBackTheAxis) {
+  // Along the remapped axis the LiDAR has no information, yet through the prior's correlations
+  // its rotation and cross-axis rows still move position and velocity there (the walk start
+  // lags the IMU's own dead reckoning). remap_update keeps the prior's p, v along the axis.
+  LinsConfig cfg = LoadLinsConfig(testing::SourceFile("configs/slam.yaml"));
+  cfg.degeneracy.remap = true;
+  cfg.degeneracy.remap_ratio = 0.15;  // as in the fusion modes
+  cfg.degeneracy.remap_update = false;
+  const std::string scenario = testing::SourceFile("configs/sim/corridor_short.yaml");
+  const testing::Run info_only = testing::SimulateAndRun(scenario, cfg);
+  cfg.degeneracy.remap_update = true;
+  const testing::Run remapped = testing::SimulateAndRun(scenario, cfg);
+  ASSERT_NE(info_only.status, LinsStatus::kFailed) << info_only.failure;
+  ASSERT_NE(remapped.status, LinsStatus::kFailed) << remapped.failure;
+  const double lag_info = AxisLag(info_only, 8.0), lag_remap = AxisLag(remapped, 8.0);
+  RecordProperty("lag_info_only_m", std::to_string(lag_info));
+  RecordProperty("lag_remap_update_m", std::to_string(lag_remap));
+  EXPECT_LT(lag_remap, 0.5 * lag_info) << "info only " << lag_info << " m, remap_update " << lag_remap << " m";
+}
+
 }  // namespace
 }  // namespace vins::lins

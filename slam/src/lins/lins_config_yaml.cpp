@@ -103,6 +103,7 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     d.Read("criterion", c.degeneracy.criterion);
     d.Read("remap", c.degeneracy.remap);
     d.Read("remap_ratio", c.degeneracy.remap_ratio);
+    d.Read("remap_update", c.degeneracy.remap_update);
     d.Finish();
   }
   {

@@ -298,15 +298,16 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
     // Only directions far weaker than the flag's threshold (remap_ratio) are remapped: in a
     // partly degenerate place the weak LiDAR information is still better than none.
     const auto& dg = res.degeneracy;
+    Eigen::Matrix3d D = Eigen::Matrix3d::Zero();  // remapped world directions (projector)
     if (cfg_.degeneracy.remap && dg.degenerate && dg.eig_F(0) < cfg_.degeneracy.remap_ratio * dg.eig_F(2)) {
       Eigen::Matrix<double, 6, 6> Pr = Eigen::Matrix<double, 6, 6>::Identity();
-      Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
       for (int e = 0; e < 2; ++e)
         if (dg.eig_F(e) < cfg_.degeneracy.remap_ratio * dg.eig_F(2)) D += dg.U_F.col(e) * dg.U_F.col(e).transpose();
       Pr.block<3, 3>(3, 3) -= D;
       HtWH = Pr * HtWH * Pr;
       HtWr = Pr * HtWr;
     }
+    const bool remap_update = cfg_.degeneracy.remap_update && !D.isZero();
     // Normal equations of the iterated update (prior + measurements, linearized at x):
     //   (P^-1 + H^T W H) dx = H^T W (H dx_j - r),  x = x_prior (+) dx,  dx_j = x (-) x_prior.
     const StateVec dx_j = x.BoxMinus(x_prior);
@@ -315,18 +316,31 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
     StateVec rhs = StateVec::Zero();
     rhs.head<6>() = HtWH * dx_j.head<6>() - HtWr;
     res.external_used = false;
+    // The prior + external part alone, for the update remapping (remap_update).
+    StateCov info_ext = P_inv;
+    StateVec rhs_ext = StateVec::Zero();
     if (external_) {
       LinearizedMeasurement m;
       if (external_->Linearize(x, res.degeneracy, m) && m.r.size() > 0) {
         VINS_CHECK(m.H.rows() == m.r.size() && m.H.cols() == kStateDim && m.R.rows() == m.r.size(),
                    "external constraint: H must be m x 18, R m x m");
         const Eigen::MatrixXd Rinv = m.R.ldlt().solve(Eigen::MatrixXd::Identity(m.r.size(), m.r.size()));
-        info += m.H.transpose() * Rinv * m.H;
-        rhs += m.H.transpose() * Rinv * (m.H * dx_j - m.r);
+        const StateCov info_m = m.H.transpose() * Rinv * m.H;
+        const StateVec rhs_m = m.H.transpose() * Rinv * (m.H * dx_j - m.r);
+        info += info_m;
+        rhs += rhs_m;
+        info_ext += info_m;
+        rhs_ext += rhs_m;
         res.external_used = true;
       }
     }
-    const StateVec dx = info.ldlt().solve(rhs);
+    StateVec dx = info.ldlt().solve(rhs);
+    if (remap_update) {
+      // dx_{p,v} = (I - D) dx + D dx_ext: along D, the LiDAR does not move position or velocity.
+      const StateVec dx_ext = info_ext.ldlt().solve(rhs_ext);
+      for (int b : {kIdxPos, kIdxVel})
+        dx.segment<3>(b) += D * (dx_ext.segment<3>(b) - dx.segment<3>(b));
+    }
     x = x_prior.BoxPlus(dx);
     const StateVec step = dx - dx_prev;
     dx_prev = dx;

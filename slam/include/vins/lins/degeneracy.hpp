@@ -24,6 +24,13 @@ struct DegeneracyConfig {
   /// direction in the update (the IMU prior and external constraints decide it).
   bool remap = true;
   double remap_ratio = 0.05;  ///< remap eigen-directions of F F^T below this ratio of lambda_max
+  /// Also remap the update, as Zhang's remapping does for the solution: along the remapped
+  /// directions D the position and velocity keep what the prior and the external constraints
+  /// alone give, dx_{p,v} = (I - D) dx_all + D dx_{prior+external}. Dropping the information
+  /// alone is not enough: the LiDAR's rotation and cross-axis rows still move p and v along D
+  /// through the prior's correlations (corridor, first 8 s: 0.97 m travelled against 3.69 m
+  /// true; the IMU alone 3.50 m).
+  bool remap_update = false;
   std::string criterion = "eq2";  ///< which flag drives `degenerate`: "eq2" or "zhang"
   std::string Validate() const;
 };
