@@ -74,10 +74,10 @@ TEST(OnDemandVirtualFoot, ComputesOnlyWhileTheSwitchIsOnPlusWarmupAndIdleTail) {
   const std::string dir = MakeModels("on_demand_gating");
   const Recording rec = TorsoRecording(120.0);
   OnDemandOptions opt;
-  opt.warmup_s = 6.0;
-  opt.chunk_s = 0.5;
-  opt.idle_off_s = 10.0;
-  opt.horizon_s = 30.0;
+  opt.schedule.warmup_s = 6.0;
+  opt.schedule.chunk_s = 0.5;
+  opt.schedule.idle_off_s = 10.0;
+  opt.schedule.horizon_s = 30.0;
   OnDemandVirtualFoot od(rec, dir, NavConfig(), opt, "test");
   fusion::StrideVelocityTrack track({});
   const double scan = 0.1;

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "vins/fusion/fusion_switch.hpp"
+#include "vins/fusion/vins_fusion.hpp"
 #include "vins/fusion/vins_velocity_constraint.hpp"
 
 namespace vins::fusion {
@@ -92,6 +93,16 @@ std::vector<ins::StrideResult> Strides(double speed, double stride_s, int n) {
     s.push_back(r);
   }
   return s;
+}
+
+TEST(FusionConfig, VirtualImuScheduleIsValidated) {
+  FusionConfig c;
+  ASSERT_EQ(c.Validate(), "");
+  c.virtual_imu.horizon_s = 0;
+  EXPECT_NE(c.Validate().find("virtual_imu.horizon_s"), std::string::npos);
+  c = FusionConfig{};
+  c.virtual_imu.warmup_s = -1;
+  EXPECT_NE(c.Validate().find("virtual_imu.warmup_s"), std::string::npos);
 }
 
 TEST(StrideVelocityTrack, IsCausalAndAgesOut) {

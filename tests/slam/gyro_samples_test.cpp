@@ -6,20 +6,14 @@
 
 #include "vins/ins/synthetic_foot.hpp"
 #include "vins/ins/zupt_navigator.hpp"
+#include "synthetic_nav_config.hpp"
 
 namespace vins::ins {
 namespace {
 
 NavigatorConfig Config(double rate_hz, bool point) {
-  NavigatorConfig c;
-  c.rate_hz = rate_hz;
-  c.gravity_mps2 = 9.80665;
+  NavigatorConfig c = testing::PerfectFootConfig(rate_hz);
   c.gyro_point_samples = point;
-  DetectorParams p;
-  p.kind = DetectorKind::kMeanAngularRate;
-  p.window = 3;
-  p.threshold = 1e-6;
-  c.detector.per_gait[Gait::kWalk] = p;
   return c;
 }
 

@@ -9,28 +9,19 @@
 #include "vins/ins/rotation.hpp"
 #include "vins/ins/synthetic_foot.hpp"
 #include "vins/ins/zupt_navigator.hpp"
+#include "synthetic_nav_config.hpp"
 
 namespace vins::ins {
 namespace {
 
-NavigatorConfig SyntheticConfig(double rate_hz) {
-  NavigatorConfig c;
-  c.rate_hz = rate_hz;
-  c.gravity_mps2 = 9.80665;
-  DetectorParams p;
-  p.kind = DetectorKind::kMeanAngularRate;
-  p.window = 3;
-  p.threshold = 1e-6;  // perfect IMU: exactly zero rate in stance
-  c.detector.per_gait[Gait::kWalk] = p;
-  return c;
-}
+using testing::PerfectFootConfig;
 
 TEST(ZuptNavigator, PerfectImuReproducesTrajectoryAndStrides) {
   SyntheticFootConfig sc;
   sc.strides = 12;
   sc.turn_rad = 0.1;
   const SyntheticFoot s = MakeSyntheticFoot(sc);
-  const ZuptResult r = RunZuptNavigator(s.imu, {}, SyntheticConfig(sc.rate_hz), "synthetic");
+  const ZuptResult r = RunZuptNavigator(s.imu, {}, PerfectFootConfig(sc.rate_hz), "synthetic");
   ASSERT_EQ(r.samples.size(), static_cast<size_t>(s.imu.size()));
   double max_err = 0;
   for (size_t k = 0; k < r.samples.size(); ++k)
@@ -61,7 +52,7 @@ TEST(ZuptNavigator, NoisyImuErrorsConsistentWithCovariance) {
   // must stay within 3 sigma of the filter's covariance.
   SyntheticFootConfig sc;
   sc.strides = 8;
-  NavigatorConfig c = SyntheticConfig(sc.rate_hz);
+  NavigatorConfig c = PerfectFootConfig(sc.rate_hz);
   c.noise.sigma_acc_mps2 = 0.05;
   c.noise.sigma_gyro_radps = 0.002;
   c.noise.sigma_zupt_mps = 0.01;
@@ -114,7 +105,7 @@ TEST(ZuptNavigator, NoisyImuErrorsConsistentWithCovariance) {
 
 TEST(ZuptNavigator, SampleRateDifferentFromConfigIsAnInputError) {
   const SyntheticFoot s = MakeSyntheticFoot(SyntheticFootConfig{});
-  NavigatorConfig c = SyntheticConfig(100);  // data at 200 Hz
+  NavigatorConfig c = PerfectFootConfig(100);  // data at 200 Hz
   try {
     RunZuptNavigator(s.imu, {}, c, "foot.csv");
     FAIL() << "expected InputError";
@@ -128,7 +119,7 @@ TEST(ZuptNavigator, GaitWithoutThresholdsIsAnInputError) {
   std::vector<Gait> gait(static_cast<size_t>(s.imu.size()), Gait::kWalk);
   for (size_t k = gait.size() / 2; k < gait.size(); ++k) gait[k] = Gait::kRun;
   try {
-    RunZuptNavigator(s.imu, gait, SyntheticConfig(200), "rec.h5");
+    RunZuptNavigator(s.imu, gait, PerfectFootConfig(200), "rec.h5");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'run' has no zero-velocity detector"), std::string::npos)
@@ -140,7 +131,7 @@ TEST(ZuptNavigator, DecimatedCovarianceKeepsAccuracy) {
   SyntheticFootConfig sc;
   sc.strides = 12;
   const SyntheticFoot s = MakeSyntheticFoot(sc);
-  NavigatorConfig c = SyntheticConfig(sc.rate_hz);
+  NavigatorConfig c = PerfectFootConfig(sc.rate_hz);
   c.covariance_step = 4;
   const ZuptResult r = RunZuptNavigator(s.imu, {}, c, "synthetic");
   EXPECT_LT((r.samples.back().p_w - s.p_w.back()).norm(), 0.02);

@@ -6,8 +6,18 @@
 
 namespace vins::fusion {
 
+std::string VirtualImuCompute::Validate() const {
+  if (!(warmup_s > 0)) return "virtual_imu.warmup_s must be > 0";
+  if (!(chunk_s > 0)) return "virtual_imu.chunk_s must be > 0";
+  if (!(idle_off_s >= 0)) return "virtual_imu.idle_off_s must be >= 0";
+  if (!(horizon_s > 0)) return "virtual_imu.horizon_s must be > 0";
+  return {};
+}
+
 std::string FusionConfig::Validate() const {
   std::string e = activation.Validate();
+  if (!e.empty()) return e;
+  e = virtual_imu.Validate();
   if (!e.empty()) return e;
   return constraint.Validate();
 }

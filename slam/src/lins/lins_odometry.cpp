@@ -316,9 +316,10 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
     StateVec rhs = StateVec::Zero();
     rhs.head<6>() = HtWH * dx_j.head<6>() - HtWr;
     res.external_used = false;
-    // The prior + external part alone, for the update remapping (remap_update).
-    StateCov info_ext = P_inv;
+    // The prior + external part alone, for the update remapping (only built when it is used).
+    StateCov info_ext;
     StateVec rhs_ext = StateVec::Zero();
+    if (remap_update) info_ext = P_inv;
     if (external_) {
       LinearizedMeasurement m;
       if (external_->Linearize(x, res.degeneracy, m) && m.r.size() > 0) {
@@ -329,8 +330,10 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
         const StateVec rhs_m = m.H.transpose() * Rinv * (m.H * dx_j - m.r);
         info += info_m;
         rhs += rhs_m;
-        info_ext += info_m;
-        rhs_ext += rhs_m;
+        if (remap_update) {
+          info_ext += info_m;
+          rhs_ext += rhs_m;
+        }
         res.external_used = true;
       }
     }

@@ -11,10 +11,8 @@
 namespace vins::runtime {
 
 std::string OnDemandOptions::Validate() const {
-  if (!(warmup_s > 0)) return "warmup_s must be > 0";
-  if (!(chunk_s > 0)) return "chunk_s must be > 0";
-  if (!(idle_off_s >= 0)) return "idle_off_s must be >= 0";
-  if (!(horizon_s > 0)) return "horizon_s must be > 0";
+  const std::string e = schedule.Validate();
+  if (!e.empty()) return e;
   if (threads < 1) return "threads must be >= 1";
   if (classifier_stride < 1) return "classifier_stride must be >= 1";
   return {};
@@ -40,8 +38,7 @@ struct OnDemandVirtualFoot::Impl {
   double last_active_t = -1e300;
   bool have_gait = false;
   std::vector<Eigen::Index> pending;  // fed before the first classification
-  std::vector<infer::FootSample> foot;  // its virtual foot so far
-  std::size_t strides = 0;            // its strides in the last VINS run
+  std::vector<infer::FootSample> foot;  // its virtual foot within the VINS horizon
 
   Impl(const Recording& rec, const std::string& models_dir, const ins::NavigatorConfig& n,
        const OnDemandOptions& o, const std::string& w)
@@ -50,7 +47,7 @@ struct OnDemandVirtualFoot::Impl {
         vimu(models_dir, VimuOptions(o)),
         filter(infer::StreamOptions{}.filter, static_cast<int>(classifier.classes().size())) {
     window.resize(static_cast<std::size_t>(classifier.window()) * 6);
-    chunk = std::max<Eigen::Index>(1, std::lround(o.chunk_s * rec.torso.nominal_rate_hz));
+    chunk = std::max<Eigen::Index>(1, std::lround(o.schedule.chunk_s * rec.torso.nominal_rate_hz));
   }
 
   static std::string ClassifierPath(const std::string& models_dir) {
@@ -120,13 +117,12 @@ void OnDemandVirtualFoot::Open(double t) {
   Impl& m = *impl_;
   const Eigen::VectorXd& ts = m.torso->t;
   const double* b = ts.data();
-  m.next = std::lower_bound(b, b + ts.size(), t - m.opt.warmup_s) - b;
+  m.next = std::lower_bound(b, b + ts.size(), t - m.opt.schedule.warmup_s) - b;
   m.t_begin = m.next < ts.size() ? ts[m.next] : t;
   m.fed = 0;
   m.have_gait = false;
   m.pending.clear();
   m.foot.clear();
-  m.strides = 0;
   m.vimu.Reset();
   m.filter.Reset();
   m.open = true;
@@ -142,10 +138,8 @@ void OnDemandVirtualFoot::Update(double t, bool active, fusion::StrideVelocityTr
     Extend(t, track);
     return;
   }
-  if (!active && t - m.last_active_t > m.opt.idle_off_s) {  // close: compute stays off
+  if (!active && t - m.last_active_t > m.opt.schedule.idle_off_s) {  // close: compute stays off
     m.open = false;
-    strides_total_ += m.strides;
-    m.strides = 0;
     return;
   }
   Extend(t, track);
@@ -167,7 +161,7 @@ void OnDemandVirtualFoot::Extend(double t, fusion::StrideVelocityTrack& track) {
   stats_.synth_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
 
   // The VINS rerun covers the last horizon_s; older foot samples are no longer needed.
-  const double t_from = std::max(m.t_begin, t - m.opt.horizon_s);
+  const double t_from = std::max(m.t_begin, t - m.opt.schedule.horizon_s);
   const auto first = std::lower_bound(m.foot.begin(), m.foot.end(), t_from,
                                       [](const infer::FootSample& f, double tq) { return f.t < tq; });
   m.foot.erase(m.foot.begin(), first);
@@ -194,13 +188,10 @@ void OnDemandVirtualFoot::Extend(double t, fusion::StrideVelocityTrack& track) {
   ++stats_.vins_runs;
   if (!r.aligned) return;
   if (r.strides.empty()) return;
-  m.strides = r.strides.size();
   // The run covers strides from its aligning stance on; earlier ones stay as they were.
   const double t_cover = r.strides.front().t_begin;
   track.ReplaceFrom(t_cover, std::move(r.strides));
 }
-
-std::size_t OnDemandVirtualFoot::strides() const { return strides_total_ + impl_->strides; }
 
 std::string OnDemandVirtualFoot::GaitTimelineCsv() const {
   return infer::GaitTimelineCsv(impl_->classifier.classes(), impl_->timeline);

@@ -38,14 +38,11 @@ FusionMode SetupFusionMode(const std::string& mode, const FusionModeInputs& in) 
     if (in.models_dir.empty()) throw InputError("--models", "", "mode lins+vins needs --models DIR");
     if (fcfg.virtual_imu.on_demand) {
       OnDemandOptions od;
+      od.schedule = fcfg.virtual_imu;
       od.threads = in.threads;
-      od.warmup_s = fcfg.virtual_imu.warmup_s;
-      od.chunk_s = fcfg.virtual_imu.chunk_s;
-      od.idle_off_s = fcfg.virtual_imu.idle_off_s;
-      od.horizon_s = fcfg.virtual_imu.horizon_s;
       m.on_demand = std::make_unique<OnDemandVirtualFoot>(*in.recording, in.models_dir, nav, od, where);
       m.description = "VINS on the virtual foot IMU from " + in.models_dir +
-                      ", computed while the fusion is on (warm-up " + std::to_string(od.warmup_s) + " s)";
+                      ", computed while the fusion is on (warm-up " + std::to_string(od.schedule.warmup_s) + " s)";
     } else {
       VirtualFootOptions vo;
       vo.threads = in.threads;

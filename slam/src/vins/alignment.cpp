@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "vins/common/errors.hpp"
+#include "vins/ins/zero_velocity_detector.hpp"
 
 namespace vins::ins {
 
@@ -102,28 +103,20 @@ AlignmentResult AlignFromStill(const ImuStream& imu, const AlignmentConfig& conf
 
 bool AlignFromStance(const ImuStream& imu, const std::vector<std::uint8_t>& stance,
                      const AlignmentConfig& config, double rate_hz, AlignmentResult& out) {
-  const Eigen::Index n = std::min<Eigen::Index>(imu.size(), static_cast<Eigen::Index>(stance.size()));
   const Eigen::Index W = std::max<Eigen::Index>(2, std::lround(config.window_s * rate_hz));
-  Eigen::Index k = 0;
-  while (k < n) {
-    if (!stance[static_cast<size_t>(k)]) { ++k; continue; }
-    Eigen::Index e = k;
-    while (e < n && stance[static_cast<size_t>(e)]) ++e;
-    if (e - k >= W) {
-      const Eigen::Vector3d f = imu.acc.middleRows(k, e - k).colwise().mean().transpose();
-      if (f.norm() > 8.8 && f.norm() < 10.8) {
-        out = AlignmentResult{};
-        out.begin = k;
-        out.end = e;
-        out.still_end = e;
-        out.mean_f_b = f;
-        out.g_measured_mps2 = f.norm();
-        out.q_w_b = RollPitchFromGravity(f);
-        out.z_axis_up = f.z() > 0;
-        return true;
-      }
-    }
-    k = e;
+  for (const StanceRun& r : StanceRuns(stance)) {
+    if (r.size() < W || r.end > imu.size()) continue;
+    const Eigen::Vector3d f = imu.acc.middleRows(r.begin, r.size()).colwise().mean().transpose();
+    if (!(f.norm() > 8.8 && f.norm() < 10.8)) continue;
+    out = AlignmentResult{};
+    out.begin = r.begin;
+    out.end = r.end;
+    out.still_end = r.end;
+    out.mean_f_b = f;
+    out.g_measured_mps2 = f.norm();
+    out.q_w_b = RollPitchFromGravity(f);
+    out.z_axis_up = f.z() > 0;
+    return true;
   }
   return false;
 }

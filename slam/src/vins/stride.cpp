@@ -1,18 +1,13 @@
 #include "vins/ins/stride.hpp"
 
+#include "vins/ins/zero_velocity_detector.hpp"
+
 namespace vins::ins {
 
 std::vector<Eigen::Index> StanceOnsets(const std::vector<std::uint8_t>& stance, int min_stance) {
   std::vector<Eigen::Index> out;
-  const Eigen::Index n = static_cast<Eigen::Index>(stance.size());
-  Eigen::Index k = 0;
-  while (k < n) {
-    if (!stance[static_cast<size_t>(k)]) { ++k; continue; }
-    Eigen::Index e = k;
-    while (e < n && stance[static_cast<size_t>(e)]) ++e;
-    if (e - k >= min_stance) out.push_back(k);
-    k = e;
-  }
+  for (const StanceRun& r : StanceRuns(stance))
+    if (r.size() >= min_stance) out.push_back(r.begin);
   return out;
 }
 

@@ -175,15 +175,26 @@ StanceDetection DetectStance(const ImuStream& imu, const std::vector<Gait>& gait
   // Drop stance runs shorter than the minimum of the gait they start in.
   bool any_min = false;
   for (Gait g : present) any_min = any_min || config.per_gait.at(g).min_stance_s > 0;
-  for (Eigen::Index b = 0; any_min && b < n;) {
-    if (!out.stance[static_cast<size_t>(b)]) { ++b; continue; }
-    Eigen::Index e = b;
-    while (e < n && out.stance[static_cast<size_t>(e)]) ++e;
-    const Gait gb = gait.empty() ? config.default_gait : gait[static_cast<size_t>(b)];
-    const double min_s = config.per_gait.at(gb).min_stance_s;
-    if (min_s > 0 && static_cast<double>(e - b) < min_s * rate_hz)
-      std::fill(out.stance.begin() + b, out.stance.begin() + e, std::uint8_t{0});
-    b = e;
+  if (any_min) {
+    for (const StanceRun& r : StanceRuns(out.stance)) {
+      const Gait gb = gait.empty() ? config.default_gait : gait[static_cast<size_t>(r.begin)];
+      const double min_s = config.per_gait.at(gb).min_stance_s;
+      if (min_s > 0 && static_cast<double>(r.size()) < min_s * rate_hz)
+        std::fill(out.stance.begin() + r.begin, out.stance.begin() + r.end, std::uint8_t{0});
+    }
+  }
+  return out;
+}
+
+std::vector<StanceRun> StanceRuns(const std::vector<std::uint8_t>& stance) {
+  std::vector<StanceRun> out;
+  const auto n = static_cast<Eigen::Index>(stance.size());
+  for (Eigen::Index k = 0; k < n;) {
+    if (!stance[static_cast<size_t>(k)]) { ++k; continue; }
+    StanceRun r{k, k};
+    while (r.end < n && stance[static_cast<size_t>(r.end)]) ++r.end;
+    out.push_back(r);
+    k = r.end;
   }
   return out;
 }

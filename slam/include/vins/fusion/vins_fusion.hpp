@@ -17,10 +17,16 @@ namespace vins::fusion {
 /// When the virtual foot IMU is computed (mode lins+vins; runtime/on_demand_virtual_foot.hpp).
 struct VirtualImuCompute {
   bool on_demand = true;     ///< only while the switch is on (false: the whole stream up front)
-  double warmup_s = 6.0;     ///< [s] torso history synthesized when it switches on
-  double chunk_s = 0.5;      ///< [s] extension step
-  double idle_off_s = 10.0;  ///< [s] kept running this long after the switch went off
-  double horizon_s = 60.0;   ///< [s] VINS rerun span (runtime/on_demand_virtual_foot.hpp)
+  double warmup_s = 6.0;     ///< [s] torso history synthesized when a segment opens
+  double chunk_s = 0.5;      ///< [s] new torso data that triggers an extension
+  double idle_off_s = 10.0;  ///< [s] a segment stays open this long after the switch went off
+  /// [s] each extension reruns the VINS over the last horizon_s of the segment only (aligned on
+  /// its first stance there), so a rerun costs the same however long the segment is; it
+  /// replaces the strides from its first one on. The strides in use (latency_s + window_s,
+  /// 3.75 s, back) must come from a filter that has run long: measured (default-seed corridor,
+  /// court) 8 s gave 10.0 % / 9.8 m, 60 s 6.7 % / 3.3 m, the whole segment 6.8 % / 4.1 m.
+  double horizon_s = 60.0;
+  std::string Validate() const;  ///< "" when valid, else the problem naming the key
 };
 
 struct FusionConfig {

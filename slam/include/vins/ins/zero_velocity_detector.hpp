@@ -64,6 +64,14 @@ struct StanceDetection {
   std::vector<std::uint8_t> stance; ///< 1 = zero velocity
 };
 
+/// A run of consecutive stance samples, [begin, end).
+struct StanceRun {
+  Eigen::Index begin = 0, end = 0;
+  Eigen::Index size() const { return end - begin; }
+};
+/// The stance runs of a label sequence, in order.
+std::vector<StanceRun> StanceRuns(const std::vector<std::uint8_t>& stance);
+
 /// SHOE statistic per sample for one parameter set.
 Eigen::VectorXd ShoeStatistic(const ImuStream& imu, const DetectorParams& p);
 /// Mean angular-rate statistic per sample.

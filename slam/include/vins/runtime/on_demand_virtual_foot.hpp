@@ -16,21 +16,14 @@
 #include <vector>
 
 #include "vins/data/recording.hpp"
+#include "vins/fusion/vins_fusion.hpp"
 #include "vins/fusion/vins_velocity_constraint.hpp"
 #include "vins/ins/zupt_navigator.hpp"
 
 namespace vins::runtime {
 
 struct OnDemandOptions {
-  double warmup_s = 6.0;    ///< [s] torso history synthesized when a segment opens
-  double chunk_s = 0.5;     ///< [s] new torso data that triggers an extension
-  double idle_off_s = 10.0; ///< [s] the segment stays open this long after the switch went off
-  /// [s] each extension reruns the VINS over the last horizon_s of the segment only (aligned on
-  /// its first stance there), so a rerun costs the same however long the segment is; it
-  /// replaces the strides from its first one on. The strides in use (latency_s + window_s,
-  /// 3.75 s, back) must come from a filter that has run long: measured (default-seed corridor,
-  /// court) 8 s gave 10.0 % / 9.8 m, 60 s 6.7 % / 3.3 m, the whole segment 6.8 % / 4.1 m.
-  double horizon_s = 60.0;
+  fusion::VirtualImuCompute schedule;  ///< warm-up, chunk, idle tail, VINS horizon (fusion.virtual_imu)
   int threads = 1;          ///< intra-op threads of the models
   int64_t classifier_stride = 20;  ///< [samples] between classified windows
   std::string Validate() const;
@@ -61,7 +54,6 @@ class OnDemandVirtualFoot {
   const OnDemandStats& stats() const { return stats_; }
   /// The classified gait timeline of all segments (infer::GaitTimelineCsv).
   std::string GaitTimelineCsv() const;
-  std::size_t strides() const;  ///< strides of all segments (the open one's latest run)
 
  private:
   struct Impl;
@@ -70,7 +62,6 @@ class OnDemandVirtualFoot {
 
   std::unique_ptr<Impl> impl_;
   OnDemandStats stats_;
-  std::size_t strides_total_ = 0;
 };
 
 }  // namespace vins::runtime
