@@ -153,15 +153,16 @@ int main(int argc, char** argv) {
         CopyWeights(init, model);
         topt.lr *= cfg.finetune_lr_scale;
       }
+      const vt::RegressWindows train_windows = per_gait ? subsample(tr) : tr;
       const vt::RegressTrainResult r = vt::TrainRegressor(
-          model, per_gait ? subsample(tr) : tr, va, topt, out + "/checkpoint_" + name + ".pt", resume, name);
+          model, train_windows, va, topt, out + "/checkpoint_" + name + ".pt", resume, name);
       vins::models::ExportResNetGru(model, MakeMeta(ds, name, dataset, config),
                                     out + "/virtual_imu_" + name + ".pt");
       info = {{"epochs_run", r.epochs_run},       {"best_epoch", r.best_epoch},
               {"best_val_loss", r.best_val_loss}, {"train_seconds", r.train_seconds},
               {"windows_per_second", r.train_windows_per_second},
               {"stopped_early", r.stopped_early}, {"hit_time_cap", r.hit_time_cap},
-              {"resumed", r.resumed},             {"n_train", per_gait ? subsample(tr).size() : tr.size()}, {"n_val", va.size()},
+              {"resumed", r.resumed},             {"n_train", train_windows.size()}, {"n_val", va.size()},
               {"params", model->NumParameters()}, {"file", "virtual_imu_" + name + ".pt"},
               {"init", init ? "pooled" : "scratch"}, {"lr", topt.lr}};
       return model;
