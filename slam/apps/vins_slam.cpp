@@ -154,11 +154,11 @@ int main(int argc, char** argv) {
         break;
       }
     }
-    vins::eval::Trajectory est;
+    vins::eval::Trajectory est, est_online;  // final (loop-closed) and as estimated at each scan
     std::ostringstream csv;
     csv << "t,ms,points,edge_features,planar_features,edge_matches,planar_matches,iterations,converged,"
            "updated,keyframe,eig_F0,eig_F1,eig_F2,eig_T0,eig_T1,eig_T2,zhang_min,degenerate,"
-           "degenerate_eq2,degenerate_zhang,dir_x,dir_y,dir_z,degenerate_directions,status,vins_active,vins_rows,vins_trigger\n";
+           "degenerate_eq2,degenerate_zhang,dir_x,dir_y,dir_z,degenerate_directions,status,loop_closed,vins_active,vins_rows,vins_trigger\n";
     int vins_active_scans = 0;
     std::vector<double> ms;
     double part[4] = {0, 0, 0, 0};
@@ -169,6 +169,11 @@ int main(int argc, char** argv) {
       p.t = r.t;
       p.p_w = T_w_est * r.state.p_w;
       p.q_w_b = Eigen::Quaterniond(T_w_est.linear() * r.state.R_w_b);
+      est_online.push_back(p);
+      // After loop closures, every pose moves with the keyframe before it (loop_closure.hpp).
+      const Eigen::Isometry3d T_final = T_w_est * lins.FinalPose(r.t, r.state.T_w_b());
+      p.p_w = T_final.translation();
+      p.q_w_b = Eigen::Quaterniond(T_final.linear());
       est.push_back(p);
       ms.push_back(r.ms);
       part[0] += r.ms_deskew; part[1] += r.ms_features; part[2] += r.ms_update; part[3] += r.ms_map;
@@ -183,13 +188,14 @@ int main(int argc, char** argv) {
           << d.eig_F(1) << ',' << d.eig_F(2) << ',' << d.eig_T(0) << ',' << d.eig_T(1) << ',' << d.eig_T(2)
           << ',' << d.zhang_trans_min << ',' << int(d.degenerate) << ',' << int(d.degenerate_eq2) << ','
           << int(d.degenerate_zhang) << std::fixed << std::setprecision(4) << ',' << dir.x() << ','
-          << dir.y() << ',' << dir.z() << ',' << d.degenerate_directions << ',' << vins::lins::ToString(r.status) << FusionColumns(fusion_mode, r.t, vins_active_scans)
+          << dir.y() << ',' << dir.z() << ',' << d.degenerate_directions << ',' << vins::lins::ToString(r.status) << ',' << int(r.loop_closed) << FusionColumns(fusion_mode, r.t, vins_active_scans)
           << '\n';
     }
     if (scans.dropped_nan_points() > 0)
       vins::log::Warn(seq_path + ": /lidar/points: dropped " + std::to_string(scans.dropped_nan_points()) +
                       " non-finite points");
     vins::eval::WriteTum(out_dir + "/trajectory.tum", est);
+    if (lins.loop_closure()) vins::eval::WriteTum(out_dir + "/trajectory_online.tum", est_online);
     if (!truth.empty()) {
       vins::eval::Trajectory dec;  // 50 Hz is plenty for evaluation
       for (std::size_t i = 0; i < truth.size(); i += std::max<std::size_t>(1, truth.size() > 1 ? static_cast<std::size_t>(std::round(0.02 / (truth[1].t - truth[0].t))) : 1))
@@ -227,6 +233,17 @@ int main(int argc, char** argv) {
     j["failure_reason"] = lins.failure_reason();
     j["dropped_nan_points"] = scans.dropped_nan_points();
     j["map_points"] = map.size();
+    if (const auto* lc = lins.loop_closure()) {
+      nlohmann::json ev = nlohmann::json::array();
+      for (const auto& e : lc->events())
+        ev.push_back({{"t", e.t}, {"keyframe", e.keyframe}, {"matched", e.matched}, {"accepted", e.accepted},
+                      {"reason", e.reason}, {"inliers", e.inliers}, {"source_points", e.source_points},
+                      {"rms_m", e.rms_m}, {"eig_ratio", e.eig_ratio},
+                      {"shift_m", {e.shift_m.x(), e.shift_m.y(), e.shift_m.z()}}, {"shift_yaw_deg", e.shift_yaw_deg},
+                      {"correction_m", {e.correction_m.x(), e.correction_m.y(), e.correction_m.z()}},
+                      {"correction_yaw_deg", e.correction_yaw_deg}});
+      j["loop_closure"] = {{"closures", lc->closures()}, {"keyframes", lc->keyframes().size()}, {"tried", ev}};
+    }
     if (fusion_mode.fusion) {
       const auto& fs = fusion_mode.strides;
       j["fusion"] = {{"description", fusion_mode.description},

@@ -114,6 +114,32 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     f.Read("max_speed_mps", c.failure.max_speed_mps);
     f.Finish();
   }
+  if (m.Has("loop_closure")) {
+    YamlMap l = m.Child("loop_closure");
+    LoopClosureConfig& q = c.loop_closure;
+    l.Read("enabled", q.enabled);
+    l.Read("search_radius_m", q.search_radius_m);
+    l.Read("min_age_s", q.min_age_s);
+    l.Read("cooldown_s", q.cooldown_s);
+    l.Read("submap_keyframes", q.submap_keyframes);
+    l.Read("submap_voxel_m", q.submap_voxel_m);
+    l.Read("icp_iterations", q.icp_iterations);
+    l.Read("icp_max_distance_m", q.icp_max_distance_m);
+    l.Read("plane_fit_max_m", q.plane_fit_max_m);
+    l.Read("inlier_m", q.inlier_m);
+    l.Read("max_rms_m", q.max_rms_m);
+    l.Read("min_inlier_fraction", q.min_inlier_fraction);
+    l.Read("min_inliers", q.min_inliers);
+    l.Read("min_eig_ratio", q.min_eig_ratio);
+    l.Read("max_correction_m", q.max_correction_m);
+    l.Read("max_correction_deg", q.max_correction_deg);
+    l.Read("odom_sigma_pos_m", q.odom_sigma_pos_m);
+    l.Read("odom_sigma_yaw_deg", q.odom_sigma_yaw_deg);
+    l.Read("degenerate_sigma_rel", q.degenerate_sigma_rel);
+    l.Read("loop_sigma_pos_m", q.loop_sigma_pos_m);
+    l.Read("loop_sigma_yaw_deg", q.loop_sigma_yaw_deg);
+    l.Finish();
+  }
   m.Finish();
   const std::string err = c.Validate();
   if (!err.empty()) throw InputError(m.file(), "lins." + err.substr(0, err.find(':')), err);

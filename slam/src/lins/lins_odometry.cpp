@@ -53,7 +53,8 @@ std::string FailureConfig::Validate() const {
 }
 std::string LinsConfig::Validate() const {
   for (const std::string& e : {imu.Validate(), init.Validate(), features.Validate(), ieskf.Validate(),
-                               keyframe.Validate(), degeneracy.Validate(), failure.Validate()})
+                               keyframe.Validate(), degeneracy.Validate(), failure.Validate(),
+                               loop_closure.Validate()})
     if (!e.empty()) return e;
   if (local_map.window_keyframes < 1) return "local_map.window_keyframes: must be >= 1";
   if (!(local_map.edge_voxel_m > 0) || !(local_map.planar_voxel_m > 0)) return "local_map.*_voxel_m: must be > 0";
@@ -72,7 +73,9 @@ GlobalVoxelMapConfig GlobalConfig(const LinsConfig& cfg) {
 }
 }  // namespace
 
-LinsOdometry::LinsOdometry(const LinsConfig& cfg) : cfg_(cfg), map_(cfg.local_map), global_(GlobalConfig(cfg)) {}
+LinsOdometry::LinsOdometry(const LinsConfig& cfg) : cfg_(cfg), map_(cfg.local_map), global_(GlobalConfig(cfg)) {
+  if (cfg_.loop_closure.enabled) loop_ = std::make_unique<LoopClosure>(cfg_.loop_closure);
+}
 LinsOdometry::~LinsOdometry() = default;
 
 void LinsOdometry::AddImu(const ImuSample& s) {
@@ -365,22 +368,84 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
   res.updated = true;
 }
 
-void LinsOdometry::AddToMaps(const FeatureSet& f, const std::vector<std::vector<ScanPoint>>& rings) {
+bool LinsOdometry::AddToMaps(const FeatureSet& f, const std::vector<std::vector<ScanPoint>>& rings) {
   std::vector<Eigen::Vector3d> e, p;
   for (const auto& q : f.edge_b) e.push_back(x_.R_w_b * q + x_.p_w);
   for (const auto& q : f.planar_b) p.push_back(x_.R_w_b * q + x_.p_w);
   map_.AddKeyframe(std::move(e), std::move(p));
+  std::vector<Eigen::Vector3f> map_b;  // kept by the loop closure, to rebuild the global map
   for (const auto& ring : rings)
     for (const auto& sp : ring) {
       if (sp.range < cfg_.features.min_range_m || sp.range > cfg_.keyframe.global_max_range_m) continue;
       global_.Insert(x_.R_w_b * sp.p_b.cast<double>() + x_.p_w);
+      if (loop_) map_b.push_back(sp.p_b);
     }
   global_.SpillFar(x_.p_w);
+  bool closed = false;
+  if (loop_) {
+    std::vector<Eigen::Vector3f> eb, pb;
+    for (const auto& q : f.edge_b) eb.push_back(q.cast<float>());
+    for (const auto& q : f.planar_b) pb.push_back(q.cast<float>());
+    // Body-frame voxels of the global map's size: the map keeps one point per voxel anyway.
+    std::vector<Eigen::Vector3d> mb(map_b.size());
+    for (std::size_t i = 0; i < map_b.size(); ++i) mb[i] = map_b[i].cast<double>();
+    mb = VoxelDownsample(mb, cfg_.keyframe.global_voxel_m);
+    map_b.resize(mb.size());
+    for (std::size_t i = 0; i < mb.size(); ++i) map_b[i] = mb[i].cast<float>();
+    Eigen::Isometry3d C;
+    // The step since the last keyframe, noisy along the directions flagged degenerate meanwhile.
+    const double step = (x_.p_w - T_w_last_kf_.translation()).norm();
+    const Eigen::Matrix3d D_mean = scans_since_kf_ > 0 ? (degenerate_sum_ / scans_since_kf_).eval() : Eigen::Matrix3d::Zero().eval();
+    const Eigen::Matrix3d step_cov = std::pow(cfg_.loop_closure.degenerate_sigma_rel * step, 2) * D_mean;
+    closed = loop_->AddKeyframe(x_.t, x_.T_w_b(), std::move(eb), std::move(pb), std::move(map_b), &C, step_cov);
+    if (closed) ApplyLoopCorrection(C);
+  }
   T_w_last_kf_ = x_.T_w_b();
+  degenerate_sum_.setZero();
+  scans_since_kf_ = 0;
+  return closed;
+}
+
+void LinsOdometry::ApplyLoopCorrection(const Eigen::Isometry3d& C) {
+  // x' = C x: world-frame quantities move with C; body-frame ones (biases) do not.
+  const Eigen::Matrix3d Rc = C.linear();
+  x_.R_w_b = Rc * x_.R_w_b;
+  x_.p_w = C * x_.p_w;
+  x_.v_w = Rc * x_.v_w;
+  x_.g_w = Rc * x_.g_w;
+  // Right-perturbed attitude error stays; position, velocity and gravity errors rotate.
+  StateCov A = StateCov::Identity();
+  for (int b : {kIdxPos, kIdxVel, kIdxGrav}) A.block<3, 3>(b, b) = Rc;
+  P_ = A * P_ * A.transpose();
+  // The local map: the newest keyframes at their corrected poses.
+  const auto& kfs = loop_->keyframes();
+  const std::size_t n = std::min<std::size_t>(kfs.size(), static_cast<std::size_t>(cfg_.local_map.window_keyframes));
+  std::vector<std::vector<Eigen::Vector3d>> edge_w, planar_w;
+  for (std::size_t i = kfs.size() - n; i < kfs.size(); ++i) {
+    const Eigen::Isometry3d& T = kfs[i].T_w_b;
+    std::vector<Eigen::Vector3d> e, p;
+    for (const auto& q : kfs[i].edge_b) e.push_back(T * q.cast<double>());
+    for (const auto& q : kfs[i].planar_b) p.push_back(T * q.cast<double>());
+    edge_w.push_back(std::move(e));
+    planar_w.push_back(std::move(p));
+  }
+  map_.Replace(std::move(edge_w), std::move(planar_w));
 }
 
 std::vector<Eigen::Vector3f> LinsOdometry::GlobalMap() const {
   std::vector<Eigen::Vector3f> out;
+  if (loop_ && loop_->closures() > 0) {
+    GlobalVoxelMapConfig g = GlobalConfig(cfg_);
+    GlobalVoxelMap rebuilt(g);
+    const auto& kfs = loop_->keyframes();
+    for (std::size_t i = 0; i < kfs.size(); ++i) {
+      for (const auto& q : loop_->MapPoints(static_cast<int>(i))) rebuilt.Insert(kfs[i].T_w_b * q.cast<double>());
+      rebuilt.SpillFar(kfs[i].T_w_b.translation());
+    }
+    out.reserve(rebuilt.size());
+    rebuilt.ForEach([&](const Eigen::Vector3f& p) { out.push_back(p); });
+    return out;
+  }
   out.reserve(global_.size());
   global_.ForEach([&](const Eigen::Vector3f& p) { out.push_back(p); });
   return out;
@@ -454,10 +519,15 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
            std::to_string(cfg_.failure.max_speed_mps) + " m/s");
   }
   if (status_ != LinsStatus::kFailed && res.updated) {
+    // Projector onto the translation directions eq. 2 flags in this scan (for the loop closure).
+    const auto& dg = res.degeneracy;
+    for (int e = 0; e < 2; ++e)
+      if (dg.eig_F(e) < cfg_.degeneracy.eq2_ratio_threshold * dg.eig_F(2)) degenerate_sum_ += dg.U_F.col(e) * dg.U_F.col(e).transpose();
+    ++scans_since_kf_;
     const Eigen::Isometry3d d = T_w_last_kf_.inverse() * x_.T_w_b();
     const double ang = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
     if (d.translation().norm() > cfg_.keyframe.dist_m || ang > cfg_.keyframe.angle_deg) {
-      AddToMaps(f, rings);
+      res.loop_closed = AddToMaps(f, rings);
       res.keyframe = true;
     }
   }

@@ -72,6 +72,17 @@ int KdCloud::Knn(const Eigen::Vector3d& q, int k, int* idx, float* d2) const {
 
 void LocalMap::AddKeyframe(std::vector<Eigen::Vector3d> edge_w, std::vector<Eigen::Vector3d> planar_w) {
   kfs_.push_back({std::move(edge_w), std::move(planar_w)});
+  Rebuild();
+}
+
+void LocalMap::Replace(std::vector<std::vector<Eigen::Vector3d>> edge_w, std::vector<std::vector<Eigen::Vector3d>> planar_w) {
+  kfs_.clear();
+  for (std::size_t i = 0; i < edge_w.size() && i < planar_w.size(); ++i)
+    kfs_.push_back({std::move(edge_w[i]), std::move(planar_w[i])});
+  Rebuild();
+}
+
+void LocalMap::Rebuild() {
   while (static_cast<int>(kfs_.size()) > cfg_.window_keyframes) kfs_.pop_front();
   // Newest keyframes first: where voxels overlap, the most recent observation wins.
   auto merge = [&](bool edge, double voxel) {

@@ -17,6 +17,7 @@
 #include "vins/lins/features.hpp"
 #include "vins/lins/global_map.hpp"
 #include "vins/lins/local_map.hpp"
+#include "vins/lins/loop_closure.hpp"
 #include "vins/lins/nav_state.hpp"
 
 namespace vins::lins {
@@ -91,6 +92,7 @@ struct LinsConfig {
   KeyframeConfig keyframe;
   DegeneracyConfig degeneracy;
   FailureConfig failure;
+  LoopClosureConfig loop_closure;  ///< off by default
   std::string Validate() const;  ///< "" when valid, else the first problem (names the key)
 };
 
@@ -126,6 +128,7 @@ struct ScanResult {
   bool converged = false;
   bool updated = false;         ///< false: too few correspondences, IMU-only
   bool keyframe = false;
+  bool loop_closed = false;     ///< this keyframe closed a loop: the state was corrected
   bool external_used = false;
   DegeneracyResult degeneracy;
   double ms = 0;                ///< [ms] processing time
@@ -148,7 +151,14 @@ class LinsOdometry {
   const NavState& state() const { return x_; }
   const StateCov& covariance() const { return P_; }
   const LocalMap& local_map() const { return map_; }
+  /// The global map; after a loop closure, rebuilt from every keyframe at its corrected pose.
   std::vector<Eigen::Vector3f> GlobalMap() const;
+  /// Loop closure (null when lins.loop_closure.enabled is false).
+  const LoopClosure* loop_closure() const { return loop_.get(); }
+  /// The final pose of a pose this odometry returned at time t (identity map without closures).
+  Eigen::Isometry3d FinalPose(double t, const Eigen::Isometry3d& T_online) const {
+    return loop_ ? loop_->Correct(t, T_online) : T_online;
+  }
   const GlobalVoxelMap& global_map() const { return global_; }
   std::size_t global_map_size() const { return global_.size(); }
 
@@ -160,7 +170,9 @@ class LinsOdometry {
               std::vector<std::vector<ScanPoint>>& rings) const;
   void Update(const FeatureSet& f, ScanResult& res);
   void Fail(const std::string& why);
-  void AddToMaps(const FeatureSet& f, const std::vector<std::vector<ScanPoint>>& rings);
+  /// Returns true when the keyframe closed a loop (the state and the local map were corrected).
+  bool AddToMaps(const FeatureSet& f, const std::vector<std::vector<ScanPoint>>& rings);
+  void ApplyLoopCorrection(const Eigen::Isometry3d& C);
 
   LinsConfig cfg_;
   LinsStatus status_ = LinsStatus::kInitializing;
@@ -175,6 +187,9 @@ class LinsOdometry {
   int bad_scans_ = 0;
   double last_scan_t0_ = -1e300;
   ExternalConstraint* external_ = nullptr;
+  std::unique_ptr<LoopClosure> loop_;
+  Eigen::Matrix3d degenerate_sum_ = Eigen::Matrix3d::Zero();  ///< sum of degenerate projectors since the last keyframe
+  int scans_since_kf_ = 0;
 };
 
 /// Feeds `imu` to `lins` from sample `next` up to and including the first sample after

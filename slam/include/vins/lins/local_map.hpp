@@ -43,6 +43,9 @@ class LocalMap {
   explicit LocalMap(const LocalMapConfig& cfg) : cfg_(cfg) {}
   /// Adds a keyframe's features (world frame), drops the oldest beyond the window, rebuilds.
   void AddKeyframe(std::vector<Eigen::Vector3d> edge_w, std::vector<Eigen::Vector3d> planar_w);
+  /// Replaces every keyframe (oldest first; the last window_keyframes are kept), rebuilds once:
+  /// after a loop closure moved them.
+  void Replace(std::vector<std::vector<Eigen::Vector3d>> edge_w, std::vector<std::vector<Eigen::Vector3d>> planar_w);
   const KdCloud& edges() const { return edges_; }
   const KdCloud& planars() const { return planars_; }
   std::size_t keyframes() const { return kfs_.size(); }
@@ -50,6 +53,7 @@ class LocalMap {
 
  private:
   struct Kf { std::vector<Eigen::Vector3d> edge_w, planar_w; };
+  void Rebuild();
   LocalMapConfig cfg_;
   std::deque<Kf> kfs_;
   KdCloud edges_, planars_;
