@@ -13,6 +13,8 @@ lins:
     still_s: 1.0                 # [s] still IMU data before the first scan
     max_gyro_std: 0.02           # [rad/s]
     max_acc_std: 0.3             # [m/s^2]
+    correlate_tilt_with_acc_bias: true  # initial P: roll/pitch error = A * acc-bias error (nav_state.hpp
+                                 # TiltErrorPerAccBias): a still start sees only their sum. Measured (README "LINS")
   features:
     half_window: 5               # eq. (3) neighbours per side
     sectors: 6
@@ -47,10 +49,26 @@ lins:
     remap: true                  # Zhang's solution remapping along the degenerate direction(s) ...
     remap_ratio: 0.05            # ... whose eigenvalue is below this fraction of lambda_max
     remap_update: false          # also keep the LiDAR from moving p, v along them via correlations (degeneracy.hpp).
-                                 # Measured, default seed, on / off: corridor lins+vins 3.1 / 5.2 %, lins+foot
+                                 # Measured before the correlated tilt prior and loop closure, default seed, on / off: corridor lins+vins 3.1 / 5.2 %, lins+foot
                                  # 1.9 / 3.1 %; campus lins 0.27 / 0.31 m but lins+vins 0.67 / 0.17 m; off until
                                  # the campus loss is understood (README "Fusion")
     zhang_threshold: 80          # smallest translational eigenvalue of J^T J [1/m^2]
+  loop_closure:                  # README "LINS" item 8; the keys not given keep loop_closure.hpp's defaults
+    enabled: true
+    search_radius_m: 10          # [m] candidate keyframes this close ...
+    min_age_s: 60                # [s] ... and this much older
+    cooldown_s: 10               # [s] between accepted closures
+    submap_keyframes: 10         # target: candidate +- 10 keyframes, planar features ...
+    submap_voxel_m: 0.3          # [m] ... voxel-downsampled
+    max_rms_m: 0.08              # accept: inlier point-to-plane RMS ...
+    min_inliers: 150             # ... inliers ...
+    min_inlier_fraction: 0.6     # ... share of the new keyframe's planar features ...
+    min_eig_ratio: 0.05          # ... and lambda_min / lambda_max of sum n n^T (not degenerate)
+    odom_sigma_pos_m: 0.02       # [m/sqrt(m)] odometry edge, random walk over the step length
+    odom_sigma_yaw_deg: 0.05     # [deg/sqrt(m)]
+    degenerate_sigma_rel: 0.3    # along directions eq. 2 flagged during the step: 0.3 of the step
+    loop_sigma_pos_m: 0.05       # [m] loop edge
+    loop_sigma_yaw_deg: 0.2      # [deg]
   failure:
     min_correspondences: 30
     max_bad_scans: 20

@@ -49,6 +49,9 @@ TEST(LinsCorridor, RemappingTheUpdateKeepsTheLidarFromHoldingBackTheAxis) {
   cfg.degeneracy.remap = true;
   cfg.degeneracy.remap_ratio = 0.15;  // as in the fusion modes
   cfg.degeneracy.remap_update = false;
+  // The independent tilt / acc-bias prior, where the hold-back is largest. With the shipped
+  // correlated prior it is smaller to begin with (measured: info only 0.42 m, remap_update 0.32 m).
+  cfg.init.correlate_tilt_with_acc_bias = false;
   const std::string scenario = testing::SourceFile("configs/sim/corridor_short.yaml");
   const testing::Run info_only = testing::SimulateAndRun(scenario, cfg);
   cfg.degeneracy.remap_update = true;

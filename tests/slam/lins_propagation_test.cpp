@@ -2,6 +2,8 @@
 // differentiation.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "vins/sim/simulator.hpp"
 #include "vins/lins/nav_state.hpp"
 #include "vins/lins/so3.hpp"
@@ -67,6 +69,32 @@ TEST(LinsPropagation, DeadReckoningOnIdealSimulatedImuFollowsTruth) {
   EXPECT_LT((x.p_w - s1.p_w).norm(), 0.10) << "estimated " << x.p_w.transpose() << " true " << s1.p_w.transpose();
   EXPECT_LT(Log(x.R_w_b.transpose() * s1.q_w_b.toRotationMatrix()).norm(), 0.01);
   EXPECT_GT((s1.p_w - s0.p_w).norm(), 5.0);  // it really moved
+}
+
+}  // namespace
+}  // namespace vins::lins
+
+namespace vins::lins {
+namespace {
+
+// The still-start ambiguity behind the correlated initial covariance: aligned from
+// f = R^T g e_z + b_a as if b_a = 0, the true up direction is the aligned one rotated by
+// dtheta = A b_a, i.e. R^T e_z = Exp(-dtheta) f^ ~ f^ + f^ x dtheta (right perturbation).
+TEST(LinsInit, TiltErrorFollowsTheAccelerometerBias) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d R = Exp(Eigen::Vector3d(0.5 * u(rng), 0.5 * u(rng), 3 * u(rng)));  // tilted, any heading
+    const Eigen::Vector3d b(0.06 * u(rng), 0.06 * u(rng), 0.06 * u(rng));                  // ~6 mg
+    const Eigen::Vector3d f = R.transpose() * Eigen::Vector3d(0, 0, 9.81) + b;
+    const Eigen::Vector3d fh = f.normalized();
+    const Eigen::Vector3d dtheta = TiltErrorPerAccBias(f) * b;
+    const Eigen::Vector3d up_true = R.transpose() * Eigen::Vector3d::UnitZ();
+    EXPECT_LT((fh + fh.cross(dtheta) - up_true).norm(), 1e-4);   // second order in |b|/g
+    const double b_perp = (b - b.dot(fh) * fh).norm();
+    EXPECT_GT((fh - fh.cross(dtheta) - up_true).norm(), 1.9 * b_perp / 9.81 - 1e-4);  // the opposite sign is wrong
+    EXPECT_LT(std::abs(dtheta.dot(fh)), 1e-12);                  // no heading part
+  }
 }
 
 }  // namespace

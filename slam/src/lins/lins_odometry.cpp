@@ -130,6 +130,16 @@ bool LinsOdometry::TryInitialize(double t_end) {
   P_.block<3, 3>(kIdxBg, kIdxBg).diagonal().setConstant(1e-6);
   P_.block<3, 3>(kIdxBa, kIdxBa).diagonal().setConstant(4e-3);
   P_.block<3, 3>(kIdxGrav, kIdxGrav).diagonal().setConstant(1e-8);
+  if (cfg_.init.correlate_tilt_with_acc_bias) {
+    // The tilt is as uncertain as the bias and moves with it: dtheta = A db_a (nav_state.hpp),
+    // so P_theta,theta = A S A^T, P_theta,ba = A S, plus the heading's own small variance.
+    const Eigen::Matrix3d A = TiltErrorPerAccBias(cfg_.gravity_mps2 * up_b);
+    const Eigen::Matrix3d S = P_.block<3, 3>(kIdxBa, kIdxBa);
+    const Eigen::Matrix3d yaw = 1e-8 * up_b * up_b.transpose();  // heading: as before
+    P_.block<3, 3>(kIdxRot, kIdxRot) = A * S * A.transpose() + yaw + 1e-8 * Eigen::Matrix3d::Identity();
+    P_.block<3, 3>(kIdxRot, kIdxBa) = A * S;
+    P_.block<3, 3>(kIdxBa, kIdxRot) = (A * S).transpose();
+  }
   status_ = LinsStatus::kTracking;
   log::Info("LINS initialized at t = " + std::to_string(t_end) + " from " + std::to_string(w.size()) +
             " still IMU samples; gyro bias " + std::to_string(mg.norm()) + " rad/s");

@@ -42,6 +42,9 @@ struct InitConfig {
   double still_s = 1.0;            ///< [s] still IMU data needed before the first scan
   double max_gyro_std = 0.02;      ///< [rad/s] per-axis std that still counts as still
   double max_acc_std = 0.3;        ///< [m/s^2]
+  /// Initial covariance: the roll/pitch error and the accelerometer bias are one unknown from a
+  /// still start (TiltErrorPerAccBias); false: independent (tilt 0.18 deg, bias 0.063 m/s^2).
+  bool correlate_tilt_with_acc_bias = true;
   std::string Validate() const;
 };
 

@@ -46,9 +46,10 @@ struct LoopClosureConfig {
   double odom_sigma_pos_m = 0.02;    ///< [m/sqrt(m)]
   double odom_sigma_yaw_deg = 0.05;  ///< [deg/sqrt(m)]
   /// Odometry steps taken while the LiDAR was degenerate (eq. 2 flag): their noise along the
-  /// degenerate directions is this fraction of the step length (the IMU/VINS drift there; 5 %
-  /// is the corridor bar of issue 7). 0: treat them like any other step.
-  double degenerate_sigma_rel = 0.05;
+  /// degenerate directions is this fraction of the step length. The IMU/VINS error there is a
+  /// bias (a few % of the distance), not white noise: spread as white noise over a 30-keyframe
+  /// stretch, a 5 % bias is 0.05 * sqrt(30) ~ 0.3 of each step. 0: like any other step.
+  double degenerate_sigma_rel = 0.3;
   double loop_sigma_pos_m = 0.05;    ///< [m] loop edge
   double loop_sigma_yaw_deg = 0.2;   ///< [deg]
   std::string Validate() const;      ///< "" or "loop_closure.<key>: why"

@@ -47,4 +47,10 @@ NavState Propagate(const NavState& x, const Eigen::Vector3d& acc_b, const Eigen:
 /// Process noise over dt for the error state.
 StateCov ProcessNoise(const ImuNoise& n, double dt);
 
+/// The still-start ambiguity: a still IMU measures only f_b = R^T g e_z + b_a, so roll and
+/// pitch aligned with b_a = 0 are off by the right-perturbed tilt error dtheta = A db_a with
+/// A = [f_b]x / |f_b|^2 (first order; from u x dtheta = -db_a, u = g up_b, across u). Returns A
+/// for the mean specific force f_b of the still window.
+Eigen::Matrix3d TiltErrorPerAccBias(const Eigen::Vector3d& f_b);
+
 }  // namespace vins::lins
