@@ -16,8 +16,10 @@
 #include "vins/common/errors.hpp"
 #include "vins/common/log.hpp"
 #include "vins/eval/metrics.hpp"
+#include "vins/eval/trajectory.hpp"
 #include "vins/lidar_sim/scenario.hpp"
 #include "vins/lins/lins_config_yaml.hpp"
+#include "loop_closure_json.hpp"
 #include "vins/lins/lins_odometry.hpp"
 
 namespace {
@@ -54,6 +56,8 @@ int main(int argc, char** argv) {
     app.add_option("--minutes", minutes, "walking time to simulate [min]");
     app.add_option("--out", out, "JSON output")->required();
     app.add_option("--trace-every", trace_every, "scans between RSS samples of rss_trace")->check(CLI::PositiveNumber);
+    std::string traj_dir;
+    app.add_option("--trajectories", traj_dir, "also write trajectory.tum (final), trajectory_online.tum and truth.tum here");
     VINS_PARSE_CLI(app, argc, argv);
     if (!(minutes > 0 && minutes <= 120)) throw vins::InputError("--minutes", std::to_string(minutes), "must be in (0, 120]");
     vins::lidar_sim::Scene scene;
@@ -189,11 +193,29 @@ int main(int argc, char** argv) {
     j["global_map_points"] = lins.global_map_size();
     j["rss_end_mb"] = RssMb("VmRSS:");
     if (est.size() > 2) {
-      const vins::eval::EvalResult e = vins::eval::Evaluate(est, truth);
+      // After loop closures every pose moves with the keyframe before it (as vins_slam's
+      // trajectory.tum); the online estimate is kept beside it.
+      vins::eval::Trajectory final_est = est;
+      for (auto& p : final_est) {
+        const Eigen::Isometry3d T = lins.FinalPose(p.t, Eigen::Translation3d(p.p_w) * p.q_w_b);
+        p.p_w = T.translation();
+        p.q_w_b = Eigen::Quaterniond(T.linear());
+      }
+      if (!traj_dir.empty()) {
+        vins::EnsureDirectory(traj_dir);
+        vins::eval::WriteTum(traj_dir + "/trajectory.tum", final_est);
+        vins::eval::WriteTum(traj_dir + "/trajectory_online.tum", est);
+        vins::eval::WriteTum(traj_dir + "/truth.tum", truth);
+      }
+      const vins::eval::EvalResult e = vins::eval::Evaluate(final_est, truth);
+      const vins::eval::EvalResult e_online = vins::eval::Evaluate(est, truth);
       j["distance_m"] = e.distance_m;
       j["ate_rmse_m"] = e.ate_rmse_m;
       j["kitti_trans_error_pct"] = e.kitti_trans_error_pct;
+      j["ate_rmse_online_m"] = e_online.ate_rmse_m;
+      j["kitti_trans_error_online_pct"] = e_online.kitti_trans_error_pct;
     }
+    if (const auto* lc = lins.loop_closure()) j["loop_closure"] = LoopClosureJson(*lc);
     vins::WriteTextFileAtomic(out, j.dump(2) + "\n");
     vins::log::Info("vins_bench_lins: wrote " + out);
     return 0;

@@ -22,6 +22,7 @@
 #include "vins/lins/lins_config_yaml.hpp"
 #include "vins/lins/lins_odometry.hpp"
 #include "vins/runtime/slam_modes.hpp"
+#include "loop_closure_json.hpp"
 
 namespace {
 
@@ -233,17 +234,7 @@ int main(int argc, char** argv) {
     j["failure_reason"] = lins.failure_reason();
     j["dropped_nan_points"] = scans.dropped_nan_points();
     j["map_points"] = map.size();
-    if (const auto* lc = lins.loop_closure()) {
-      nlohmann::json ev = nlohmann::json::array();
-      for (const auto& e : lc->events())
-        ev.push_back({{"t", e.t}, {"keyframe", e.keyframe}, {"matched", e.matched}, {"accepted", e.accepted},
-                      {"reason", e.reason}, {"inliers", e.inliers}, {"source_points", e.source_points},
-                      {"rms_m", e.rms_m}, {"eig_ratio", e.eig_ratio},
-                      {"shift_m", {e.shift_m.x(), e.shift_m.y(), e.shift_m.z()}}, {"shift_yaw_deg", e.shift_yaw_deg},
-                      {"correction_m", {e.correction_m.x(), e.correction_m.y(), e.correction_m.z()}},
-                      {"correction_yaw_deg", e.correction_yaw_deg}});
-      j["loop_closure"] = {{"closures", lc->closures()}, {"keyframes", lc->keyframes().size()}, {"tried", ev}};
-    }
+    if (const auto* lc = lins.loop_closure()) j["loop_closure"] = LoopClosureJson(*lc);
     if (fusion_mode.fusion) {
       const auto& fs = fusion_mode.strides;
       j["fusion"] = {{"description", fusion_mode.description},

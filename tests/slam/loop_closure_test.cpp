@@ -63,6 +63,17 @@ Eigen::Isometry3d Pose(const Eigen::Vector3d& p, double yaw) {
   return T;
 }
 
+/// Keyframes every 0.8 m around a 16 m square, then `extra` more into a second lap.
+std::vector<Eigen::Isometry3d> SquareLap(int extra) {
+  std::vector<Eigen::Isometry3d> truth;
+  const Eigen::Vector3d corners[4] = {{-8, -8, 0}, {8, -8, 0}, {8, 8, 0}, {-8, 8, 0}};
+  for (int side = 0; side < 4; ++side)
+    for (int s = 0; s < 20; ++s)
+      truth.push_back(Pose(corners[side] + RotZ(side * M_PI / 2) * Eigen::Vector3d(0.8 * s, 0, 0), side * M_PI / 2));
+  for (int s = 0; s < extra; ++s) truth.push_back(Pose(corners[0] + Eigen::Vector3d(0.8 * s, 0, 0), 0));
+  return truth;
+}
+
 LoopClosureConfig Enabled() {
   LoopClosureConfig c;
   c.enabled = true;
@@ -72,12 +83,7 @@ LoopClosureConfig Enabled() {
 TEST(LoopClosure, DriftingSquareLoopIsClosedOntoTheTruth) {
   const Cloud world = World(false);
   std::mt19937 rng(7);
-  std::vector<Eigen::Isometry3d> truth;
-  const Eigen::Vector3d corners[4] = {{-8, -8, 0}, {8, -8, 0}, {8, 8, 0}, {-8, 8, 0}};
-  for (int side = 0; side < 4; ++side)
-    for (int s = 0; s < 20; ++s)
-      truth.push_back(Pose(corners[side] + RotZ(side * M_PI / 2) * Eigen::Vector3d(0.8 * s, 0, 0), side * M_PI / 2));
-  for (int s = 0; s < 6; ++s) truth.push_back(Pose(corners[0] + Eigen::Vector3d(0.8 * s, 0, 0), 0));  // second lap start
+  const std::vector<Eigen::Isometry3d> truth = SquareLap(6);
   // Odometry: every 0.8 m step drifts 0.02 deg in yaw, 3 mm up and 2 mm sideways.
   const Eigen::Isometry3d drift = Pose({0, 0.002, 0.003 - 0.5}, 0.02 * M_PI / 180);
   std::vector<Eigen::Isometry3d> odom{truth[0]};
@@ -119,12 +125,7 @@ TEST(LoopClosure, DriftingSquareLoopIsClosedOntoTheTruth) {
 double FirstSideErrorAfterSlip(bool flag_degenerate) {
   const Cloud world = World(false);
   std::mt19937 rng(11);
-  std::vector<Eigen::Isometry3d> truth;
-  const Eigen::Vector3d corners[4] = {{-8, -8, 0}, {8, -8, 0}, {8, 8, 0}, {-8, 8, 0}};
-  for (int side = 0; side < 4; ++side)
-    for (int s = 0; s < 20; ++s)
-      truth.push_back(Pose(corners[side] + RotZ(side * M_PI / 2) * Eigen::Vector3d(0.8 * s, 0, 0), side * M_PI / 2));
-  for (int s = 0; s < 4; ++s) truth.push_back(Pose(corners[0] + Eigen::Vector3d(0.8 * s, 0, 0), 0));
+  const std::vector<Eigen::Isometry3d> truth = SquareLap(4);
   LoopClosure lc(Enabled());
   Eigen::Isometry3d odom = truth[0];
   lc.AddKeyframe(0, odom, {}, Observe(world, truth[0], rng), {});
@@ -170,6 +171,24 @@ TEST(LoopClosure, CorridorRevisitIsRefusedAsDegenerate) {
   EXPECT_EQ(lc.events()[0].reason, "degenerate");
   EXPECT_LT(lc.events()[0].eig_ratio, 0.01);
   EXPECT_EQ(lc.closures(), 0);
+}
+
+TEST(LoopClosure, SlidingRegistrationIsRefusedByTheProbe) {
+  // The same corridor revisit with the eigenvalue check off: only the uniqueness probe is left
+  // to notice that the registration slides along the axis.
+  const Cloud world = World(true);
+  std::mt19937 rng(3);
+  LoopClosureConfig cfg = Enabled();
+  cfg.min_eig_ratio = 0;
+  LoopClosure lc(cfg);
+  const Eigen::Isometry3d t0 = Pose({0, 0, 0}, 0), t1 = Pose({0.8, 0, 0}, 0);
+  lc.AddKeyframe(0, t0, {}, Observe(world, t0, rng), {});
+  Eigen::Isometry3d odom1 = t1;
+  odom1.translation().x() += 0.4;
+  EXPECT_FALSE(lc.AddKeyframe(100, odom1, {}, Observe(world, t1, rng), {}));
+  ASSERT_EQ(lc.events().size(), 1u);
+  EXPECT_EQ(lc.events()[0].reason, "not unique");
+  EXPECT_GT(lc.events()[0].probe_disagreement_m, cfg.max_probe_disagreement_m);
 }
 
 TEST(LoopClosure, MapPointsComeBackFromTheSpillFile) {

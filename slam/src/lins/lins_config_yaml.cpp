@@ -132,6 +132,8 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     l.Read("min_inlier_fraction", q.min_inlier_fraction);
     l.Read("min_inliers", q.min_inliers);
     l.Read("min_eig_ratio", q.min_eig_ratio);
+    l.Read("probe_m", q.probe_m);
+    l.Read("max_probe_disagreement_m", q.max_probe_disagreement_m);
     l.Read("max_correction_m", q.max_correction_m);
     l.Read("max_correction_deg", q.max_correction_deg);
     l.Read("odom_sigma_pos_m", q.odom_sigma_pos_m);

@@ -234,26 +234,13 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
       const Eigen::Vector3d q = x.R_w_b * pb + x.p_w;
       const int n = map_.planars().Knn(q, c.knn, idx, d2);
       if (n < c.knn || d2[n - 1] > c.max_neighbor_dist_m * c.max_neighbor_dist_m) continue;
-      // Plane by PCA of the neighbours: normal = least-variance direction; the neighbours
-      // must spread in two directions (not one scan line) and lie close to the plane.
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (int j = 0; j < n; ++j) mean += map_.planars().point(idx[j]).cast<double>();
-      mean /= n;
-      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-      for (int j = 0; j < n; ++j) {
-        const Eigen::Vector3d e = map_.planars().point(idx[j]).cast<double>() - mean;
-        C += e * e.transpose();
-      }
-      C /= n;
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-      es.computeDirect(C);  // closed-form 3x3
-      if (es.eigenvalues()(1) < 0.01 || es.eigenvalues()(0) > 0.25 * c.plane_fit_max_m * c.plane_fit_max_m) continue;
-      const Eigen::Vector3d nw = es.eigenvectors().col(0);
-      const double d = -nw.dot(mean);
-      bool good = true;
-      for (int j = 0; j < n && good; ++j)
-        good = std::abs(nw.dot(map_.planars().point(idx[j]).cast<double>()) + d) < c.plane_fit_max_m;
-      if (!good) continue;
+      // Plane by PCA of the neighbours: the neighbours must spread in two directions (not one
+      // scan line) and lie close to the plane.
+      PlaneFit pl;
+      if (!FitPlane(map_.planars(), idx, n, c.plane_fit_max_m, pl)) continue;
+      if (pl.eig(1) < 0.01 || pl.eig(0) > 0.25 * c.plane_fit_max_m * c.plane_fit_max_m) continue;
+      const Eigen::Vector3d& nw = pl.n_w;
+      const double d = pl.d;
       Eigen::Matrix<double, 1, 6> J;
       const double r = PointToPlane(x.R_w_b, x.p_w, pb, nw, d, &J);
       if (std::abs(r) > c.max_residual_m) continue;

@@ -1,5 +1,6 @@
 #include "vins/lins/local_map.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <nanoflann.hpp>
 #include <unordered_set>
@@ -97,6 +98,26 @@ void LocalMap::Rebuild() {
   };
   edges_.Build(merge(true, cfg_.edge_voxel_m));
   planars_.Build(merge(false, cfg_.planar_voxel_m));
+}
+
+bool FitPlane(const KdCloud& cloud, const int* idx, int n, double max_dist_m, PlaneFit& out) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int j = 0; j < n; ++j) mean += cloud.point(idx[j]).cast<double>();
+  mean /= n;
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Vector3d e = cloud.point(idx[j]).cast<double>() - mean;
+    C += e * e.transpose();
+  }
+  C /= n;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C);  // closed-form 3x3
+  out.eig = es.eigenvalues();
+  out.n_w = es.eigenvectors().col(0);
+  out.d = -out.n_w.dot(mean);
+  for (int j = 0; j < n; ++j)
+    if (!(std::abs(out.n_w.dot(cloud.point(idx[j]).cast<double>()) + out.d) < max_dist_m)) return false;
+  return true;
 }
 
 }  // namespace vins::lins

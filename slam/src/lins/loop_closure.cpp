@@ -21,6 +21,69 @@ Eigen::Matrix4d Information(double sigma_pos_m, double sigma_yaw_rad) {
   return I;
 }
 
+struct IcpResult {
+  Eigen::Isometry3d T_w_b = Eigen::Isometry3d::Identity();
+  int inliers = 0;
+  double rms_m = std::numeric_limits<double>::infinity();
+  double eig_ratio = 0;  ///< lambda_min / lambda_max of sum n n^T over the inliers
+  Eigen::Vector3d weak_w = Eigen::Vector3d::UnitX();  ///< its least-constrained direction
+};
+
+/// Point-to-plane ICP of `src_b` (body frame) onto `tree` (world) from T0: Gauss-Newton on
+/// R Exp(dtheta), p + dp, planes fitted to the 5 nearest target points each iteration.
+IcpResult RegisterPointToPlane(const KdCloud& tree, const std::vector<Eigen::Vector3f>& src_b,
+                               const Eigen::Isometry3d& T0, const LoopClosureConfig& cfg) {
+  Eigen::Matrix3d R = T0.linear();
+  Eigen::Vector3d p = T0.translation();
+  constexpr int kKnn = 5;
+  int idx[kKnn];
+  float d2[kKnn];
+  Eigen::Matrix3d info_t = Eigen::Matrix3d::Zero();
+  double sum_r2 = 0;
+  int inliers = 0;
+  for (int it = 0; it < cfg.icp_iterations; ++it) {
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    info_t.setZero();
+    sum_r2 = 0;
+    inliers = 0;
+    for (const auto& pf : src_b) {
+      const Eigen::Vector3d pb = pf.cast<double>();
+      const Eigen::Vector3d q = R * pb + p;
+      const int n = tree.Knn(q, kKnn, idx, d2);
+      if (n < kKnn || d2[n - 1] > cfg.icp_max_distance_m * cfg.icp_max_distance_m) continue;
+      PlaneFit pl;
+      if (!FitPlane(tree, idx, n, cfg.plane_fit_max_m, pl) || !(pl.eig(1) > 1e-4)) continue;
+      Eigen::Matrix<double, 1, 6> J;
+      const double r = PointToPlane(R, p, pb, pl.n_w, pl.d, &J);
+      if (std::abs(r) > cfg.icp_max_distance_m) continue;
+      // Cauchy-like down-weighting keeps the far, not yet converged matches from dominating.
+      const double w = 1.0 / (1.0 + (r * r) / (cfg.inlier_m * cfg.inlier_m));
+      H += w * J.transpose() * J;
+      g += w * J.transpose() * r;
+      if (std::abs(r) < cfg.inlier_m) {
+        ++inliers;
+        sum_r2 += r * r;
+        info_t += pl.n_w * pl.n_w.transpose();
+      }
+    }
+    if (inliers < 6) break;
+    const Eigen::Matrix<double, 6, 1> dx = (H + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(-g);
+    R = R * Exp(dx.head<3>());
+    p += dx.tail<3>();
+    if (dx.head<3>().norm() < 1e-5 && dx.tail<3>().norm() < 1e-4) break;
+  }
+  IcpResult res;
+  res.T_w_b.linear() = R;
+  res.T_w_b.translation() = p;
+  res.inliers = inliers;
+  if (inliers > 0) res.rms_m = std::sqrt(sum_r2 / inliers);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(info_t);
+  if (es.eigenvalues()(2) > 0) res.eig_ratio = es.eigenvalues()(0) / es.eigenvalues()(2);
+  res.weak_w = es.eigenvectors().col(0);
+  return res;
+}
+
 }  // namespace
 
 std::string LoopClosureConfig::Validate() const {
@@ -37,6 +100,8 @@ std::string LoopClosureConfig::Validate() const {
   if (!(min_inlier_fraction >= 0 && min_inlier_fraction <= 1)) return "loop_closure.min_inlier_fraction: must be in [0, 1]";
   if (min_inliers < 6) return "loop_closure.min_inliers: must be >= 6";
   if (!(min_eig_ratio >= 0 && min_eig_ratio < 1)) return "loop_closure.min_eig_ratio: must be in [0, 1)";
+  if (!(probe_m >= 0)) return "loop_closure.probe_m: must be >= 0 (0: no probe)";
+  if (!(max_probe_disagreement_m > 0)) return "loop_closure.max_probe_disagreement_m: must be > 0";
   if (!(max_correction_m > 0)) return "loop_closure.max_correction_m: must be > 0";
   if (!(max_correction_deg > 0)) return "loop_closure.max_correction_deg: must be > 0";
   if (!(odom_sigma_pos_m > 0)) return "loop_closure.odom_sigma_pos_m: must be > 0";
@@ -177,77 +242,35 @@ bool LoopClosure::TryClose(int k, LoopEvent& ev, Eigen::Isometry3d& T_w_k_reg) c
     ev.reason = "too few points";
     return false;
   }
-  // Point-to-plane ICP (Gauss-Newton on R Exp(dtheta), p + dp), planes fitted to the 5
-  // nearest target points each iteration.
-  Eigen::Matrix3d R = cur.T_w_b.linear();
-  Eigen::Vector3d p = cur.T_w_b.translation();
-  constexpr int kKnn = 5;
-  int idx[kKnn];
-  float d2[kKnn];
-  Eigen::Matrix3d info_t = Eigen::Matrix3d::Zero();
-  double sum_r2 = 0;
-  int inliers = 0;
-  for (int it = 0; it < cfg_.icp_iterations; ++it) {
-    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-    info_t.setZero();
-    sum_r2 = 0;
-    inliers = 0;
-    for (const auto& pf : cur.planar_b) {
-      const Eigen::Vector3d pb = pf.cast<double>();
-      const Eigen::Vector3d q = R * pb + p;
-      const int n = tree.Knn(q, kKnn, idx, d2);
-      if (n < kKnn || d2[n - 1] > cfg_.icp_max_distance_m * cfg_.icp_max_distance_m) continue;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (int j = 0; j < n; ++j) mean += tree.point(idx[j]).cast<double>();
-      mean /= n;
-      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-      for (int j = 0; j < n; ++j) {
-        const Eigen::Vector3d e = tree.point(idx[j]).cast<double>() - mean;
-        C += e * e.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-      es.computeDirect(C / n);
-      const Eigen::Vector3d nw = es.eigenvectors().col(0);
-      const double dpl = -nw.dot(mean);
-      bool planar = es.eigenvalues()(1) > 1e-4;
-      for (int j = 0; j < n && planar; ++j)
-        planar = std::abs(nw.dot(tree.point(idx[j]).cast<double>()) + dpl) < cfg_.plane_fit_max_m;
-      if (!planar) continue;
-      Eigen::Matrix<double, 1, 6> J;
-      const double r = PointToPlane(R, p, pb, nw, dpl, &J);
-      if (std::abs(r) > cfg_.icp_max_distance_m) continue;
-      // Cauchy-like down-weighting keeps the far, not yet converged matches from dominating.
-      const double w = 1.0 / (1.0 + (r * r) / (cfg_.inlier_m * cfg_.inlier_m));
-      H += w * J.transpose() * J;
-      g += w * J.transpose() * r;
-      if (std::abs(r) < cfg_.inlier_m) {
-        ++inliers;
-        sum_r2 += r * r;
-        info_t += nw * nw.transpose();
-      }
-    }
-    if (inliers < 6) break;
-    const Eigen::Matrix<double, 6, 1> dx = (H + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(-g);
-    R = R * Exp(dx.head<3>());
-    p += dx.tail<3>();
-    if (dx.head<3>().norm() < 1e-5 && dx.tail<3>().norm() < 1e-4) break;
-  }
-  ev.inliers = inliers;
-  ev.rms_m = inliers > 0 ? std::sqrt(sum_r2 / inliers) : std::numeric_limits<double>::infinity();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(info_t);
-  ev.eig_ratio = es.eigenvalues()(2) > 0 ? es.eigenvalues()(0) / es.eigenvalues()(2) : 0;
+  const IcpResult icp = RegisterPointToPlane(tree, cur.planar_b, cur.T_w_b, cfg_);
+  const Eigen::Matrix3d& R = icp.T_w_b.linear();
+  const Eigen::Vector3d p = icp.T_w_b.translation();
+  ev.inliers = icp.inliers;
+  ev.rms_m = icp.rms_m;
+  ev.eig_ratio = icp.eig_ratio;
   T_w_k_reg.setIdentity();
   T_w_k_reg.linear() = R;
   T_w_k_reg.translation() = p;
   ev.shift_m = p - cur.T_w_b.translation();
   ev.shift_yaw_deg = WrapAngle(YawOf(R) - YawOf(cur.T_w_b.linear())) / kDeg;
   const double shift_deg = Eigen::AngleAxisd(cur.T_w_b.linear().transpose() * R).angle() / kDeg;
-  if (inliers < cfg_.min_inliers) ev.reason = "inliers " + std::to_string(inliers);
-  else if (inliers < cfg_.min_inlier_fraction * ev.source_points) ev.reason = "inlier fraction";
+  if (ev.inliers < cfg_.min_inliers) ev.reason = "inliers " + std::to_string(ev.inliers);
+  else if (ev.inliers < cfg_.min_inlier_fraction * ev.source_points) ev.reason = "inlier fraction";
   else if (ev.rms_m > cfg_.max_rms_m) ev.reason = "rms";
   else if (ev.eig_ratio < cfg_.min_eig_ratio) ev.reason = "degenerate";
   else if (ev.shift_m.norm() > cfg_.max_correction_m || shift_deg > cfg_.max_correction_deg) ev.reason = "too large";
+  if (ev.reason.empty() && cfg_.probe_m > 0) {
+    // Uniqueness: started probe_m to either side along its weakest direction, the registration
+    // must come back to the same pose. Where the geometry lets it slide (an open lawn, a
+    // colonnade), it does not, and a wrong closure would bend the whole graph.
+    for (double side : {-1.0, 1.0}) {
+      Eigen::Isometry3d T0 = icp.T_w_b;
+      T0.translation() += side * cfg_.probe_m * icp.weak_w;
+      const IcpResult probe = RegisterPointToPlane(tree, cur.planar_b, T0, cfg_);
+      ev.probe_disagreement_m = std::max(ev.probe_disagreement_m, (probe.T_w_b.translation() - p).norm());
+    }
+    if (ev.probe_disagreement_m > cfg_.max_probe_disagreement_m) ev.reason = "not unique";
+  }
   ev.accepted = ev.reason.empty();
   return ev.accepted;
 }

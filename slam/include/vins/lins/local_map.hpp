@@ -32,6 +32,16 @@ class KdCloud {
   std::unique_ptr<Tree> tree_;
 };
 
+/// A plane n^T x + d = 0 (|n| = 1) fitted by PCA: the normal is the least-variance direction.
+struct PlaneFit {
+  Eigen::Vector3d n_w = Eigen::Vector3d::UnitZ();
+  double d = 0;
+  Eigen::Vector3d eig = Eigen::Vector3d::Zero();  ///< covariance eigenvalues, ascending [m^2]
+};
+/// Plane through the points idx[0..n) of `cloud`; false when one lies max_dist_m or farther
+/// from it. The caller judges the spread from `eig` (points on one line fit no plane).
+bool FitPlane(const KdCloud& cloud, const int* idx, int n, double max_dist_m, PlaneFit& out);
+
 struct LocalMapConfig {
   int window_keyframes = 30;     ///< keyframes kept in the local map
   double edge_voxel_m = 0.2;     ///< [m]

@@ -39,6 +39,10 @@ struct LoopClosureConfig {
   double min_inlier_fraction = 0.6;  ///< ... at least this share of the source points inliers ...
   int min_inliers = 150;
   double min_eig_ratio = 0.05;       ///< ... and lambda_min / lambda_max of the translation information above this
+  /// Uniqueness probe: the registration is repeated from probe_m either side of its result along
+  /// its weakest direction and must return within max_probe_disagreement_m (0: no probe).
+  double probe_m = 0.5;                  ///< [m]
+  double max_probe_disagreement_m = 0.05;  ///< [m]
   double max_correction_m = 5.0;     ///< [m] a registration moving the keyframe more is rejected
   double max_correction_deg = 15.0;  ///< [deg]
   /// Odometry edge noise grows with the distance between the keyframes (random walk):
@@ -65,6 +69,7 @@ struct LoopEvent {
   int source_points = 0, inliers = 0;
   double rms_m = 0;
   double eig_ratio = 0;      ///< lambda_min / lambda_max of the translation information
+  double probe_disagreement_m = 0;  ///< [m] farthest probe result from the registration
   Eigen::Vector3d shift_m = Eigen::Vector3d::Zero();  ///< registration - odometry, position [m]
   double shift_yaw_deg = 0;  ///< and yaw [deg]
   Eigen::Vector3d correction_m = Eigen::Vector3d::Zero();  ///< the newest keyframe's move after optimizing
