@@ -16,8 +16,10 @@ struct Run {
   lidar_sim::Sequence seq;
   std::vector<ScanResult> results;
   eval::Trajectory est, truth;  ///< est anchored at the first true pose
+  Eigen::Isometry3d T_truth_est = Eigen::Isometry3d::Identity();  ///< that anchor
   LinsStatus status = LinsStatus::kInitializing;
   std::string failure;
+  std::unique_ptr<LinsOdometry> lins;  ///< kept for inspection (loop closure, maps)
 };
 
 /// `make_external` (optional) builds an external constraint for the run from the scenario.
@@ -29,7 +31,8 @@ inline Run SimulateAndRun(
   std::string text;
   const lidar_sim::ScenarioConfig sc = lidar_sim::LoadScenario(scenario, scene, text);
   run.seq = lidar_sim::SimulateSequence(sc, scene);
-  LinsOdometry lins(cfg);
+  run.lins = std::make_unique<LinsOdometry>(cfg);
+  LinsOdometry& lins = *run.lins;
   std::unique_ptr<ExternalConstraint> ext;
   if (make_external) {
     ext = make_external(sc);
@@ -68,6 +71,7 @@ inline Run SimulateAndRun(
       T.linear() = g.q_w_b.toRotationMatrix() * r.state.R_w_b.transpose();
       T.translation() = g.p_w - T.linear() * r.state.p_w;
       anchored = true;
+      run.T_truth_est = T;
     }
     eval::StampedPose p;
     p.t = r.t;
