@@ -589,7 +589,7 @@ def _failed(r):
 
 def fig_trajectories(rep, run, runs, scene):
     fig, ax = plt.subplots(figsize=(7, 5))
-    truth, drawn = None, False
+    truth, drawn, online_drawn = None, False, False
     for mode in MODES:
         r = runs.get(scene, {}).get(mode)
         if r is None:
@@ -599,6 +599,11 @@ def fig_trajectories(rep, run, runs, scene):
             truth = load_tum(os.path.join(r["dir"], "truth.tum"))
         if est is not None:
             ax.plot(est[:, 1], est[:, 2], lw=1.2, color=MODE_COLOR[mode], label=MODE_LABEL[mode])
+            closures = (((r.get("slam") or {}).get("loop_closure")) or {}).get("closures", 0)
+            online = load_tum(os.path.join(r["dir"], "trajectory_online.tum")) if closures else None
+            if online is not None:  # what the run estimated before its loop closures moved it
+                ax.plot(online[:, 1], online[:, 2], lw=0.7, ls=":", color=MODE_COLOR[mode])
+                online_drawn = True
             if _failed(r):
                 ax.plot(est[-1, 1], est[-1, 2], "x", color=MODE_COLOR[mode], ms=10, mew=2)
                 ax.annotate("failed", (est[-1, 1], est[-1, 2]), fontsize=8, color=MODE_COLOR[mode])
@@ -613,7 +618,8 @@ def fig_trajectories(rep, run, runs, scene):
     ax.set_xlabel("x m")
     ax.set_ylabel("y m")
     ax.legend(fontsize=8)
-    rep.fig(fig, f"traj_{scene}.png", f"{scene}: trajectories, top view (× where a run failed).")
+    note = " Dotted: the online estimate before loop closure moved it." if online_drawn else ""
+    rep.fig(fig, f"traj_{scene}.png", f"{scene}: trajectories, top view (× where a run failed).{note}")
 
 
 def fig_error_over_distance(rep, run, runs, scene):
