@@ -49,9 +49,9 @@ lins:
     remap: true                  # Zhang's solution remapping along the degenerate direction(s) ...
     remap_ratio: 0.05            # ... whose eigenvalue is below this fraction of lambda_max
     remap_update: false          # also keep the LiDAR from moving p, v along them via correlations (degeneracy.hpp).
-                                 # Measured before the correlated tilt prior and loop closure, default seed, on / off: corridor lins+vins 3.1 / 5.2 %, lins+foot
-                                 # 1.9 / 3.1 %; campus lins 0.27 / 0.31 m but lins+vins 0.67 / 0.17 m; off until
-                                 # the campus loss is understood (README "Fusion")
+                                 # Measured with this config (correlated prior, loop closure), lins+vins, default / seed 1 /
+                                 # seed 2, on vs off: corridor 3.6/1.4/2.0 vs 4.2/2.0/2.3 %; court 4.2/4.6/0.73 vs
+                                 # 4.3/4.2/0.46 m; campus 0.12/0.33/0.18 vs 0.14/0.27/0.20 m: mixed, off (README "Fusion")
     zhang_threshold: 80          # smallest translational eigenvalue of J^T J [1/m^2]
   loop_closure:                  # README "LINS" item 8; the keys not given keep loop_closure.hpp's defaults
     enabled: true
