@@ -19,8 +19,8 @@
 #include "vins/eval/trajectory.hpp"
 #include "vins/lidar_sim/scenario.hpp"
 #include "vins/lins/lins_config_yaml.hpp"
-#include "loop_closure_json.hpp"
 #include "vins/lins/lins_odometry.hpp"
+#include "loop_closure_json.hpp"
 
 namespace {
 
@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
       // trajectory.tum); the online estimate is kept beside it.
       vins::eval::Trajectory final_est = est;
       for (auto& p : final_est) {
-        const Eigen::Isometry3d T = lins.FinalPose(p.t, Eigen::Translation3d(p.p_w) * p.q_w_b);
+        const Eigen::Isometry3d T = lins.FinalPose(p.t, p.T());
         p.p_w = T.translation();
         p.q_w_b = Eigen::Quaterniond(T.linear());
       }

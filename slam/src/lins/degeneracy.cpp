@@ -61,4 +61,11 @@ DegeneracyResult AnalyzeDegeneracy(const std::vector<Constraint>& cs, const Eige
   return r;
 }
 
+Eigen::Matrix3d WeakDirectionProjector(const DegeneracyResult& d, double ratio) {
+  Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+  for (int e = 0; e < 2; ++e)
+    if (d.eig_F(e) < ratio * d.eig_F(2)) D += d.U_F.col(e) * d.U_F.col(e).transpose();
+  return D;
+}
+
 }  // namespace vins::lins

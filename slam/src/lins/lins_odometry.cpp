@@ -298,11 +298,12 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
     // Only directions far weaker than the flag's threshold (remap_ratio) are remapped: in a
     // partly degenerate place the weak LiDAR information is still better than none.
     const auto& dg = res.degeneracy;
-    Eigen::Matrix3d D = Eigen::Matrix3d::Zero();  // remapped world directions (projector)
-    if (cfg_.degeneracy.remap && dg.degenerate && dg.eig_F(0) < cfg_.degeneracy.remap_ratio * dg.eig_F(2)) {
+    // Remapped world directions (projector).
+    const Eigen::Matrix3d D = cfg_.degeneracy.remap && dg.degenerate
+                                  ? WeakDirectionProjector(dg, cfg_.degeneracy.remap_ratio)
+                                  : Eigen::Matrix3d::Zero().eval();
+    if (!D.isZero()) {
       Eigen::Matrix<double, 6, 6> Pr = Eigen::Matrix<double, 6, 6>::Identity();
-      for (int e = 0; e < 2; ++e)
-        if (dg.eig_F(e) < cfg_.degeneracy.remap_ratio * dg.eig_F(2)) D += dg.U_F.col(e) * dg.U_F.col(e).transpose();
       Pr.block<3, 3>(3, 3) -= D;
       HtWH = Pr * HtWH * Pr;
       HtWr = Pr * HtWr;
@@ -366,40 +367,38 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
 }
 
 bool LinsOdometry::AddToMaps(const FeatureSet& f, const std::vector<std::vector<ScanPoint>>& rings) {
-  std::vector<Eigen::Vector3d> e, p;
-  for (const auto& q : f.edge_b) e.push_back(x_.R_w_b * q + x_.p_w);
-  for (const auto& q : f.planar_b) p.push_back(x_.R_w_b * q + x_.p_w);
-  map_.AddKeyframe(std::move(e), std::move(p));
-  std::vector<Eigen::Vector3f> map_b;  // kept by the loop closure, to rebuild the global map
+  std::vector<Eigen::Vector3d> map_b;  // kept by the loop closure, to rebuild the global map
   for (const auto& ring : rings)
     for (const auto& sp : ring) {
       if (sp.range < cfg_.features.min_range_m || sp.range > cfg_.keyframe.global_max_range_m) continue;
       global_.Insert(x_.R_w_b * sp.p_b.cast<double>() + x_.p_w);
-      if (loop_) map_b.push_back(sp.p_b);
+      if (loop_) map_b.push_back(sp.p_b.cast<double>());
     }
   global_.SpillFar(x_.p_w);
   bool closed = false;
   if (loop_) {
-    std::vector<Eigen::Vector3f> eb, pb;
+    std::vector<Eigen::Vector3f> eb, pb, mb;
     for (const auto& q : f.edge_b) eb.push_back(q.cast<float>());
     for (const auto& q : f.planar_b) pb.push_back(q.cast<float>());
     // Body-frame voxels of the global map's size: the map keeps one point per voxel anyway.
-    std::vector<Eigen::Vector3d> mb(map_b.size());
-    for (std::size_t i = 0; i < map_b.size(); ++i) mb[i] = map_b[i].cast<double>();
-    mb = VoxelDownsample(mb, cfg_.keyframe.global_voxel_m);
-    map_b.resize(mb.size());
-    for (std::size_t i = 0; i < mb.size(); ++i) map_b[i] = mb[i].cast<float>();
-    Eigen::Isometry3d C;
+    for (const auto& q : VoxelDownsample(map_b, cfg_.keyframe.global_voxel_m)) mb.push_back(q.cast<float>());
     // The step since the last keyframe, noisy along the directions flagged degenerate meanwhile.
     const double step = (x_.p_w - T_w_last_kf_.translation()).norm();
     const Eigen::Matrix3d D_mean = scans_since_kf_ > 0 ? (degenerate_sum_ / scans_since_kf_).eval() : Eigen::Matrix3d::Zero().eval();
     const Eigen::Matrix3d step_cov = std::pow(cfg_.loop_closure.degenerate_sigma_rel * step, 2) * D_mean;
-    closed = loop_->AddKeyframe(x_.t, x_.T_w_b(), std::move(eb), std::move(pb), std::move(map_b), &C, step_cov);
-    if (closed) ApplyLoopCorrection(C);
+    Eigen::Isometry3d C;
+    closed = loop_->AddKeyframe(x_.t, x_.T_w_b(), std::move(eb), std::move(pb), std::move(mb), &C, step_cov);
+    degenerate_sum_.setZero();
+    scans_since_kf_ = 0;
+    if (closed) ApplyLoopCorrection(C);  // also rebuilds the local map, this keyframe included
+  }
+  if (!closed) {
+    std::vector<Eigen::Vector3d> e, p;
+    for (const auto& q : f.edge_b) e.push_back(x_.R_w_b * q + x_.p_w);
+    for (const auto& q : f.planar_b) p.push_back(x_.R_w_b * q + x_.p_w);
+    map_.AddKeyframe(std::move(e), std::move(p));
   }
   T_w_last_kf_ = x_.T_w_b();
-  degenerate_sum_.setZero();
-  scans_since_kf_ = 0;
   return closed;
 }
 
@@ -516,11 +515,10 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
            std::to_string(cfg_.failure.max_speed_mps) + " m/s");
   }
   if (status_ != LinsStatus::kFailed && res.updated) {
-    // Projector onto the translation directions eq. 2 flags in this scan (for the loop closure).
-    const auto& dg = res.degeneracy;
-    for (int e = 0; e < 2; ++e)
-      if (dg.eig_F(e) < cfg_.degeneracy.eq2_ratio_threshold * dg.eig_F(2)) degenerate_sum_ += dg.U_F.col(e) * dg.U_F.col(e).transpose();
-    ++scans_since_kf_;
+    if (loop_) {  // the directions eq. 2 flags in this scan, for the loop closure's odometry edge
+      degenerate_sum_ += WeakDirectionProjector(res.degeneracy, cfg_.degeneracy.eq2_ratio_threshold);
+      ++scans_since_kf_;
+    }
     const Eigen::Isometry3d d = T_w_last_kf_.inverse() * x_.T_w_b();
     const double ang = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
     if (d.translation().norm() > cfg_.keyframe.dist_m || ang > cfg_.keyframe.angle_deg) {

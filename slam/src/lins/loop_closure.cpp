@@ -112,7 +112,7 @@ std::string LoopClosureConfig::Validate() const {
   return "";
 }
 
-LoopClosure::LoopClosure(const LoopClosureConfig& cfg) : cfg_(cfg) {
+LoopClosure::LoopClosure(const LoopClosureConfig& cfg) : cfg_(cfg), spill_(std::tmpfile()) {
   const std::string e = cfg_.Validate();
   VINS_CHECK(e.empty(), e);
 }
@@ -128,8 +128,7 @@ std::vector<Eigen::Vector3f> LoopClosure::MapPoints(int i) const {
   const bool ok = std::fseek(spill_, static_cast<long>(k.map_offset * sizeof(Eigen::Vector3f)), SEEK_SET) == 0 &&
                   std::fread(out.data(), sizeof(Eigen::Vector3f), out.size(), spill_) == out.size();
   VINS_CHECK(ok, "loop closure: reading keyframe " + std::to_string(i) + "'s map points from the spill file failed");
-  std::fseek(spill_, 0, SEEK_END);
-  return out;
+  return out;  // (AddKeyframe seeks to the end before it writes)
 }
 
 bool LoopClosure::AddKeyframe(double t, const Eigen::Isometry3d& T_w_b, std::vector<Eigen::Vector3f> edge_b,
@@ -140,10 +139,6 @@ bool LoopClosure::AddKeyframe(double t, const Eigen::Isometry3d& T_w_b, std::vec
   kf.T_w_b = kf.T_w_b_added = T_w_b;
   kf.edge_b = std::move(edge_b);
   kf.planar_b = std::move(planar_b);
-  if (!spill_tried_) {
-    spill_tried_ = true;
-    spill_ = std::tmpfile();
-  }
   if (spill_ && !map_b.empty()) {
     std::fseek(spill_, 0, SEEK_END);
     if (std::fwrite(map_b.data(), sizeof(Eigen::Vector3f), map_b.size(), spill_) == map_b.size()) {

@@ -56,6 +56,10 @@ struct DegeneracyResult {
   int constraints = 0;
 };
 
+/// Projector (world frame) onto the translation directions of F F^T whose eigenvalue is below
+/// ratio * lambda_max (at most the two weakest); zero when there are none.
+Eigen::Matrix3d WeakDirectionProjector(const DegeneracyResult& d, double ratio);
+
 /// R_w_b rotates body vectors to the world (for n^T r with n in the world frame).
 /// J6 (rows x 6, [dtheta, dp]) is the stacked unit-weight Jacobian for Zhang's criterion.
 DegeneracyResult AnalyzeDegeneracy(const std::vector<Constraint>& constraints,

@@ -120,7 +120,6 @@ class LoopClosure {
   LoopClosureConfig cfg_;
   std::vector<Keyframe> kfs_;
   std::FILE* spill_ = nullptr;  ///< std::tmpfile(): gone with the process; null: points stay in memory
-  bool spill_tried_ = false;
   std::uint64_t spill_points_ = 0;
   PoseGraph4Dof graph_;
   std::vector<LoopEvent> events_;
