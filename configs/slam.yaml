@@ -99,7 +99,13 @@ fusion:
                                      # whole segment 6.8 % / 4.1 m; 8 s 10.0 % / 9.8 m (too young a filter)
   constraint:
     subspace_ratio: 0.15             # eigenvalues below ratio * lambda_max (= the eq. 2 flag's threshold)
-                                     # are the directions VINS constrains; LiDAR is remapped along them
+                                     # are the directions VINS constrains; LiDAR is remapped along them ...
+    max_lidar_information: 83        # ... unless the eigenvalue itself is at least this (0: no cap). 83 is
+                                     # where one scan's LiDAR information along u, lambda / plane_sigma_m^2,
+                                     # equals one scan of stride velocity, 1 / (sigma_v dt)^2 with
+                                     # sigma_v^2 = sigma_abs^2 + (sigma_rel v)^2 at the walk's v = 0.75-0.8 m/s,
+                                     # dt = 0.1 s: (0.05 / 0.0055)^2 = 81-83. Measured against 0 and 30
+                                     # (README "Fusion")
     sigma_abs_mps: 0.05              # [m/s] stride velocity vs torso velocity
     sigma_rel: 0.03                  # relative speed error of a stride
     latency_s: 1.75                  # [s] virtual IMU (1 s) + centred detector (0.75 s)

@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
       // Where VINS constrains the state, the LiDAR's weak information along the same
       // directions is dropped (solution remapping), so the two never fight over a direction.
       cfg.degeneracy.remap = true;
-      cfg.degeneracy.remap_ratio = fusion_mode.config.constraint.subspace_ratio;
+      cfg.degeneracy.external_ratio = fusion_mode.config.constraint.subspace_ratio;
+      cfg.degeneracy.external_max_information = fusion_mode.config.constraint.max_lidar_information;
     }
     LinsOdometry lins(cfg);
     if (fusion_mode.fusion) lins.SetExternalConstraint(fusion_mode.fusion.get());

@@ -81,6 +81,41 @@ TEST(DegenerateSubspace, SelectsTheWeakEigenvectors) {
   EXPECT_EQ(DegenerateSubspace(court, 0.05).cols(), 2);
 }
 
+TEST(DegenerateSubspace, LeavesDirectionsWithEnoughLidarInformationToTheLidar) {
+  // A partly degenerate place: lambda_0 = 60 is below 0.15 lambda_max (180) but well observed
+  // in absolute terms; lambda_1 = 150 likewise. With max_information 83 only lambda_0 < 83
+  // is VINS's; with 50 neither is, and then the flagged dir_w is not added either.
+  auto place = RichDegeneracy();
+  place.eig_F << 60, 150, 1200;
+  place.degenerate = place.degenerate_eq2 = true;
+  place.dir_w = place.U_F.col(0);
+  EXPECT_EQ(DegenerateSubspace(place, 0.15).cols(), 2);
+  const Eigen::Matrix3Xd U = DegenerateSubspace(place, 0.15, 83.0);
+  ASSERT_EQ(U.cols(), 1);
+  EXPECT_NEAR(std::abs(U.col(0).dot(place.U_F.col(0))), 1.0, 1e-12);
+  EXPECT_EQ(DegenerateSubspace(place, 0.15, 50.0).cols(), 0);
+  // A corridor (lambda_0 = 0.5) stays VINS's at any sensible cap.
+  EXPECT_EQ(DegenerateSubspace(CorridorDegeneracy(Eigen::Vector3d::UnitX()), 0.15, 83.0).cols(), 1);
+}
+
+TEST(FusionSwitch, DoesNotTriggerWithoutADirectionForVins) {
+  // Flagged degenerate (eq. 2) and travelling along dir_w, but no direction passed the
+  // information cap (0 dims): LINS runs alone, the virtual IMU stays off.
+  SwitchConfig cfg;
+  cfg.on_scans = 1;
+  FusionSwitch sw(cfg);
+  const auto corridor = CorridorDegeneracy(Eigen::Vector3d::UnitX());
+  EXPECT_FALSE(sw.Update(corridor, 0, Eigen::Vector3d(1, 0, 0)));
+  EXPECT_EQ(sw.last_trigger(), Trigger::kNone);
+  EXPECT_TRUE(sw.Update(corridor, 1, Eigen::Vector3d(1, 0, 0)));
+}
+
+TEST(VelocityConstraintConfig, NegativeInformationCapIsRejected) {
+  VelocityConstraintConfig c;
+  c.max_lidar_information = -1;
+  EXPECT_NE(c.Validate().find("max_lidar_information"), std::string::npos);
+}
+
 std::vector<ins::StrideResult> Strides(double speed, double stride_s, int n) {
   std::vector<ins::StrideResult> s;
   for (int i = 0; i < n; ++i) {

@@ -3,6 +3,8 @@
 // constraint sets with a known answer.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <random>
 
 #include "vins/lins/degeneracy.hpp"
@@ -110,6 +112,22 @@ TEST(LinsDegeneracy, OpenGroundIsDegenerateInBothHorizontalDirections) {
   EXPECT_TRUE(r.degenerate);
   EXPECT_EQ(r.degenerate_directions, 2);
   EXPECT_LT(std::abs(r.dir_w.z()), 1e-6);  // the weak direction is horizontal
+}
+
+TEST(LinsDegeneracy, WeakDirectionProjectorHonoursTheInformationCap) {
+  DegeneracyResult d;
+  d.eig_F << 60, 150, 1200;
+  d.U_F = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d u0 = d.U_F.col(0), u1 = d.U_F.col(1);
+  const Eigen::Matrix3d both = WeakDirectionProjector(d, 0.15);
+  EXPECT_TRUE(both.isApprox(u0 * u0.transpose() + u1 * u1.transpose(), 1e-12));
+  const Eigen::Matrix3d first = WeakDirectionProjector(d, 0.15, 100.0);
+  EXPECT_TRUE(first.isApprox(u0 * u0.transpose(), 1e-12));
+  EXPECT_TRUE(WeakDirectionProjector(d, 0.15, 50.0).isZero());
+  // Projectors of the same eigenbasis commute: D1 + D2 - D1 D2 is the union (LinsOdometry).
+  const Eigen::Matrix3d D1 = WeakDirectionProjector(d, 0.06);  // u0 alone (60 < 72)
+  EXPECT_TRUE((D1 + first - D1 * first).isApprox(u0 * u0.transpose(), 1e-12));  // overlap once
+  EXPECT_TRUE((D1 + both - D1 * both).isApprox(both, 1e-12));
 }
 
 TEST(LinsDegeneracy, BoxRoomIsNotDegenerate) {

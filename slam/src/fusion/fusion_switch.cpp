@@ -31,7 +31,7 @@ bool FusionSwitch::Update(const lins::DegeneracyResult& d, int degenerate_dims,
   trigger_ = Trigger::kNone;
   if (cfg_.min_information > 0 && d.eig_F[0] < cfg_.min_information) {
     trigger_ = Trigger::kLowInformation;
-  } else if (d.degenerate) {
+  } else if (d.degenerate && degenerate_dims > 0) {
     if (degenerate_dims >= 2 && cfg_.multi_direction_always) {
       trigger_ = Trigger::kMultiDirection;
     } else {
@@ -60,16 +60,18 @@ bool FusionSwitch::Update(const lins::DegeneracyResult& d, int degenerate_dims,
   return active_;
 }
 
-Eigen::Matrix3Xd DegenerateSubspace(const lins::DegeneracyResult& d, double ratio) {
+Eigen::Matrix3Xd DegenerateSubspace(const lins::DegeneracyResult& d, double ratio,
+                                    double max_information) {
   const double lmax = d.eig_F[2];
+  const auto weak_enough = [&](double lambda) { return max_information <= 0 || lambda < max_information; };
   Eigen::Matrix3Xd U(3, 0);
   for (int i = 0; i < 3; ++i) {
-    if (lmax > 0 && d.eig_F[i] < ratio * lmax) {
+    if (lmax > 0 && d.eig_F[i] < ratio * lmax && weak_enough(d.eig_F[i])) {
       U.conservativeResize(3, U.cols() + 1);
       U.col(U.cols() - 1) = d.U_F.col(i).normalized();
     }
   }
-  if (U.cols() == 0 && d.degenerate && d.dir_w.norm() > 0.5) {
+  if (U.cols() == 0 && d.degenerate && d.dir_w.norm() > 0.5 && weak_enough(d.eig_F[0])) {
     U.resize(3, 1);
     U.col(0) = d.dir_w.normalized();
   }

@@ -34,6 +34,7 @@ FusionConfig ParseFusionConfig(YamlMap& fusion) {
   a.Finish();
   YamlMap k = fusion.Child("constraint");
   k.Read("subspace_ratio", c.constraint.subspace_ratio);
+  k.Read("max_lidar_information", c.constraint.max_lidar_information);
   k.Read("sigma_abs_mps", c.constraint.sigma_abs_mps);
   k.Read("sigma_rel", c.constraint.sigma_rel);
   k.Read("max_stride_age_s", c.constraint.max_stride_age_s);
@@ -79,7 +80,8 @@ bool VinsFusion::Linearize(const lins::NavState& x, const lins::DegeneracyResult
   // A new scan: its state time differs from the last record's. Decide once per scan.
   if (log_.empty() || std::abs(log_.back().t - x.t) > 1e-9) {
     const int dims =
-        static_cast<int>(DegenerateSubspace(degeneracy, cfg_.constraint.subspace_ratio).cols());
+        static_cast<int>(DegenerateSubspace(degeneracy, cfg_.constraint.subspace_ratio,
+                                            cfg_.constraint.max_lidar_information).cols());
     FusionScanLog rec;
     rec.t = x.t;
     rec.active = switch_.Update(degeneracy, dims, x.v_w);

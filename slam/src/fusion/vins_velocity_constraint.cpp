@@ -16,6 +16,7 @@ std::string VelocityConstraintConfig::Validate() const {
   if (!(latency_s >= 0)) return "fusion.latency_s must be >= 0";
   if (!(window_s >= 0)) return "fusion.window_s must be >= 0";
   if (!(max_stride_s > 0)) return "fusion.max_stride_s must be > 0";
+  if (!(max_lidar_information >= 0)) return "fusion.max_lidar_information must be >= 0 (0: off)";
   if (!(huber_k >= 0)) return "fusion.huber_k must be >= 0 (0: off)";
   return "";
 }
@@ -70,7 +71,7 @@ bool VinsVelocityConstraint::Linearize(const lins::NavState& x,
   double speed = 0, v_z = 0;
   if (!track_->Query(x.t - cfg_.latency_s, cfg_.max_stride_age_s, cfg_.max_stride_s, speed, v_z,
                      cfg_.window_s)) return false;
-  Eigen::Matrix3Xd U = DegenerateSubspace(degeneracy, cfg_.subspace_ratio);
+  Eigen::Matrix3Xd U = DegenerateSubspace(degeneracy, cfg_.subspace_ratio, cfg_.max_lidar_information);
   if (U.cols() == 0) return false;
   Eigen::Vector3d h_w = x.R_w_b.col(0);
   h_w.z() = 0;

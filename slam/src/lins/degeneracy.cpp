@@ -10,6 +10,8 @@ std::string DegeneracyConfig::Validate() const {
   if (!(eq2_ratio_threshold > 0 && eq2_ratio_threshold < 1)) return "degeneracy.eq2_ratio_threshold: must be in (0, 1)";
   if (!(zhang_threshold > 0)) return "degeneracy.zhang_threshold: must be > 0";
   if (!(remap_ratio > 0 && remap_ratio <= eq2_ratio_threshold)) return "degeneracy.remap_ratio: must be in (0, eq2_ratio_threshold]";
+  if (!(external_ratio >= 0 && external_ratio < 1)) return "degeneracy.external_ratio: must be in [0, 1)";
+  if (!(external_max_information >= 0)) return "degeneracy.external_max_information: must be >= 0";
   if (!(min_incidence > 0 && min_incidence <= 1)) return "degeneracy.min_incidence: must be in (0, 1]";
   if (criterion != "eq2" && criterion != "zhang") return "degeneracy.criterion: must be eq2 or zhang, got '" + criterion + "'";
   return "";
@@ -61,10 +63,12 @@ DegeneracyResult AnalyzeDegeneracy(const std::vector<Constraint>& cs, const Eige
   return r;
 }
 
-Eigen::Matrix3d WeakDirectionProjector(const DegeneracyResult& d, double ratio) {
+Eigen::Matrix3d WeakDirectionProjector(const DegeneracyResult& d, double ratio,
+                                       double max_information) {
   Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
   for (int e = 0; e < 2; ++e)
-    if (d.eig_F(e) < ratio * d.eig_F(2)) D += d.U_F.col(e) * d.U_F.col(e).transpose();
+    if (d.eig_F(e) < ratio * d.eig_F(2) && (max_information <= 0 || d.eig_F(e) < max_information))
+      D += d.U_F.col(e) * d.U_F.col(e).transpose();
   return D;
 }
 

@@ -299,9 +299,15 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
     // partly degenerate place the weak LiDAR information is still better than none.
     const auto& dg = res.degeneracy;
     // Remapped world directions (projector).
-    const Eigen::Matrix3d D = cfg_.degeneracy.remap && dg.degenerate
-                                  ? WeakDirectionProjector(dg, cfg_.degeneracy.remap_ratio)
-                                  : Eigen::Matrix3d::Zero().eval();
+    // Both projectors are sums of eigenvector projectors of the same F F^T, so they commute
+    // and D1 + D2 - D1 D2 projects onto the union of their directions.
+    Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+    if (cfg_.degeneracy.remap && dg.degenerate) {
+      const Eigen::Matrix3d D1 = WeakDirectionProjector(dg, cfg_.degeneracy.remap_ratio);
+      const Eigen::Matrix3d D2 = WeakDirectionProjector(dg, cfg_.degeneracy.external_ratio,
+                                                        cfg_.degeneracy.external_max_information);
+      D = D1 + D2 - D1 * D2;
+    }
     if (!D.isZero()) {
       Eigen::Matrix<double, 6, 6> Pr = Eigen::Matrix<double, 6, 6>::Identity();
       Pr.block<3, 3>(3, 3) -= D;

@@ -46,8 +46,10 @@ class FusionSwitch {
 };
 
 /// Degenerate translational subspace: eigenvectors of F F^T (columns of U_F) whose eigenvalue
-/// is below ratio * lambda_max, at least `dir_w` when the scan is flagged degenerate.
+/// is below ratio * lambda_max and, when max_information > 0, below max_information; at least
+/// `dir_w` when the scan is flagged degenerate and its eigenvalue passes max_information.
 /// Returns a 3 x k matrix (k = 0..3) of unit world-frame directions.
-Eigen::Matrix3Xd DegenerateSubspace(const lins::DegeneracyResult& d, double ratio);
+Eigen::Matrix3Xd DegenerateSubspace(const lins::DegeneracyResult& d, double ratio,
+                                    double max_information = 0.0);
 
 }  // namespace vins::fusion

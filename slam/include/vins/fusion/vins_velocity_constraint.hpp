@@ -23,6 +23,9 @@ namespace vins::fusion {
 
 struct VelocityConstraintConfig {
   double subspace_ratio = 0.05;    ///< eigenvalue ratio that selects degenerate directions
+  /// A direction whose eigenvalue of F F^T (eq. 2; about the number of plane matches that
+  /// constrain it) is at least this stays with the LiDAR even below subspace_ratio (0: off).
+  double max_lidar_information = 0.0;
   double sigma_abs_mps = 0.05;     ///< [m/s] stride-velocity noise (torso vs foot, gait bobbing)
   double sigma_rel = 0.03;         ///< relative speed error of the stride (virtual IMU scale)
   /// [s] causality: only strides that ended this long before the scan are used. The virtual

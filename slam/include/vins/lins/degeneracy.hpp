@@ -31,6 +31,11 @@ struct DegeneracyConfig {
   /// through the prior's correlations (corridor, first 8 s: 0.97 m travelled against 3.69 m
   /// true; the IMU alone 3.50 m).
   bool remap_update = false;
+  /// Directions an external constraint takes over (set by the fusion, README "Fusion"): also
+  /// remapped when their eigenvalue is below external_ratio * lambda_max and, when
+  /// external_max_information > 0, below that absolute value (0: no external directions).
+  double external_ratio = 0.0;
+  double external_max_information = 0.0;
   std::string criterion = "eq2";  ///< which flag drives `degenerate`: "eq2" or "zhang"
   std::string Validate() const;
 };
@@ -57,8 +62,10 @@ struct DegeneracyResult {
 };
 
 /// Projector (world frame) onto the translation directions of F F^T whose eigenvalue is below
-/// ratio * lambda_max (at most the two weakest); zero when there are none.
-Eigen::Matrix3d WeakDirectionProjector(const DegeneracyResult& d, double ratio);
+/// ratio * lambda_max (at most the two weakest) and, when max_information > 0, below
+/// max_information in absolute terms; zero when there are none.
+Eigen::Matrix3d WeakDirectionProjector(const DegeneracyResult& d, double ratio,
+                                       double max_information = 0.0);
 
 /// R_w_b rotates body vectors to the world (for n^T r with n in the world frame).
 /// J6 (rows x 6, [dtheta, dp]) is the stacked unit-weight Jacobian for Zhang's criterion.
