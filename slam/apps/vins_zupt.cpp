@@ -23,6 +23,7 @@
 #include "vins/common/log.hpp"
 #include "vins/common/yaml_reader.hpp"
 #include "vins/data/csv_table.hpp"
+#include "vins/data/imu_calibration.hpp"
 #include "vins/data/recording_io.hpp"
 #include "vins/runtime/virtual_foot.hpp"
 #include "vins/ins/pyshoe_protocol.hpp"
@@ -216,6 +217,11 @@ int main(int argc, char** argv) {
     std::string models_dir;
     app.add_flag("--virtual-imu", virtual_imu, "synthesize the foot IMU from the recording's torso IMU (needs --models; .h5 input)");
     app.add_option("--models", models_dir, "folder with gait_classifier.pt and models.yaml (for --virtual-imu)");
+    std::string foot_calibration, torso_calibration;
+    app.add_option("--imu-calibration", foot_calibration,
+                   "foot IMU calibration YAML of vins_calibrate_imu: acc and gyro matrices applied to the foot IMU");
+    app.add_option("--torso-imu-calibration", torso_calibration,
+                   "the same for the recording's torso IMU (used by --heading torso)");
     VINS_PARSE_CLI(app, argc, argv);
 
     vins::YamlMap root = vins::YamlMap::LoadFile(config_path);
@@ -225,11 +231,22 @@ int main(int argc, char** argv) {
 
     const bool is_h5 = input.size() > 3 && (input.substr(input.size() - 3) == ".h5" ||
                                             input.substr(input.size() - 5) == ".hdf5");
+    if (virtual_imu && !foot_calibration.empty())
+      throw vins::InputError("--imu-calibration", foot_calibration,
+                             "the virtual foot IMU is not a physical sensor: calibrate the torso IMU instead");
     if (virtual_imu && (!is_h5 || models_dir.empty()))
       throw vins::InputError("--virtual-imu", "", "needs a recording .h5 as --input and --models DIR");
     Input in = is_h5 ? ReadH5Input(input, virtual_imu ? models_dir : "")
                      : ReadCsvInput(input, csv_cfg, cfg.rate_hz, truth_columns, zv_column,
                                     contact_column, contact_threshold);
+    if (!foot_calibration.empty()) {
+      in.foot = vins::ApplyImuCalibration(in.foot, vins::LoadImuCalibration(foot_calibration));
+    }
+    if (!torso_calibration.empty()) {
+      if (in.torso.empty())
+        throw vins::InputError("--torso-imu-calibration", torso_calibration, "the input has no torso IMU");
+      in.torso = vins::ApplyImuCalibration(in.torso, vins::LoadImuCalibration(torso_calibration));
+    }
     in.truth_lag = truth_lag >= 0 ? truth_lag : (is_h5 ? 0 : 1);
     if (!gait_name.empty()) in.gait.assign(static_cast<size_t>(in.foot.size()), vins::ParseGait(gait_name, "--gait"));
 
@@ -287,6 +304,8 @@ int main(int argc, char** argv) {
     m["zupt_updates"] = r.zupt_updates;
     m["strides"] = r.strides.size();
     m["heading"] = heading;
+    if (!foot_calibration.empty()) m["imu_calibration"] = foot_calibration;
+    if (!torso_calibration.empty()) m["torso_imu_calibration"] = torso_calibration;
     if (heading == "torso") m["heading_correction_end_deg"] = heading_correction * 180.0 / M_PI;
     double est_dist = 0;
     for (size_t i = 1; i < r.samples.size(); ++i) est_dist += (r.samples[i].p_w - r.samples[i - 1].p_w).head<2>().norm();

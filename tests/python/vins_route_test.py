@@ -11,7 +11,9 @@ The issue's own 1 % on the raw end error is printed, not asserted: it is dominat
 drift of -35..+41 deg over the 13 min route that the ICM-20948's datasheet gyro scale-factor and
 cross-axis errors (drawn per seed by the simulator) leave through the foot's 1-2 rad strides; a
 ZUPT filter with a perfect tilt gets the same drift (configs/vins_sim_go1.yaml, header), so the raw
-end error passes or fails 1 % by the draw of the seed. Skips when vins_simulate is not built."""
+end error passes or fails 1 % by the draw of the seed. With the foot IMU calibrated
+(vins_calibrate_imu on the route's calibration recording) the heading-free error must stay within
+0.5 % too. Skips when vins_simulate is not built."""
 import json
 import math
 import os
@@ -81,6 +83,29 @@ def main():
         assert j["distance_m"] > 350, j["distance_m"]
         assert free_pct <= 0.5, free_pct
         assert j["end_error_pct"] <= 1.5, j["end_error_pct"]
+        # The foot IMU unit's calibration recording, calibrated and applied: the filter's own
+        # part stays as good (what it removes is heading, which this seed's bias drift masks).
+        cal_bin = os.path.join(BUILD, "bin", "vins_calibrate_imu")
+        cal_h5 = os.path.join(tmp, "route_350m_imu_calibration.h5")
+        assert os.path.exists(cal_h5), "route_350m.yaml has imu_calibration: the recording must be written"
+        cal = os.path.join(tmp, "foot_cal.yaml")
+        r = subprocess.run([cal_bin, "--input", cal_h5, "--sensor", "foot", "--out", cal], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        tum_c, m_c = os.path.join(tmp, "rc.tum"), os.path.join(tmp, "mc.json")
+        r = subprocess.run([zupt, "--input", h5, "--config", os.path.join(SRC, "configs/vins_sim_go1.yaml"),
+                            "--imu-calibration", cal, "--out", tum_c, "--metrics", m_c], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        jc = json.load(open(m_c))
+        assert jc["imu_calibration"] == cal
+        free_c, drift_c = heading_free_end_error(h5, tum_c)
+        print("calibrated: end error %.2f %%, heading drift %.1f deg, heading-free %.2f %%"
+              % (jc["end_error_pct"], drift_c, 100.0 * free_c / jc["distance_m"]))
+        assert 100.0 * free_c / jc["distance_m"] <= 0.5
+        # The virtual foot is not a sensor that can be calibrated: a clear error, exit 2.
+        r = subprocess.run([zupt, "--input", h5, "--config", os.path.join(SRC, "configs/vins_sim_go1.yaml"),
+                            "--virtual-imu", "--models", tmp, "--imu-calibration", cal, "--out", tum_c],
+                           capture_output=True, text=True)
+        assert r.returncode == 2 and "imu-calibration" in r.stderr, (r.returncode, r.stderr)
     return 0
 
 

@@ -4,7 +4,7 @@
 Usage: vins_report.py --run OUT --out OUT/report
 
 Reads what the pipeline wrote (every part optional; a missing part is said, never invented):
-  OUT/metrics/{dataset,classifier,regressor,vins_route_foot,vins_route_virtual}.json
+  OUT/metrics/{dataset,classifier,regressor,vins_route_foot[,_calibrated],vins_route_virtual}.json
   OUT/runs/<scene>/<mode>/{trajectory.tum,truth.tum,scans.csv,slam.json,eval.json,map.pcd}
   OUT/virtual_imu/sessions/<name>.{gaits.csv,foot.csv,json}, OUT/runs/<scene>/lins_vins/gaits.csv
     (tools/report/run_virtual_imu.py: vins_infer on test gait sessions; vins_slam writes the scenario runs' gaits.csv)
@@ -412,7 +412,9 @@ def section_virtual_vs_real(rep, run):
 def section_route(rep, run):
     rep.h2("VINS on the 350 m route")
     rows = []
-    for name, label in (("vins_route_foot", "simulated foot IMU"), ("vins_route_virtual", "virtual foot IMU")):
+    for name, label in (("vins_route_foot", "simulated foot IMU"),
+                        ("vins_route_foot_calibrated", "simulated foot IMU, calibrated (vins_calibrate_imu)"),
+                        ("vins_route_virtual", "virtual foot IMU")):
         m = load_json(os.path.join(run, "metrics", name + ".json"))
         if m:
             rows.append([label, fmt(m.get("distance_m"), 1), fmt(m.get("end_error_m"), 2), fmt(m.get("end_error_pct"), 2, " %")])

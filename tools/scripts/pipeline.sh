@@ -52,9 +52,18 @@ else skip train_regressors "vins_train_regressor not built"; fi
 echo "== VINS on the 350 m route"
 if have vins_zupt && [ -f "$ROOT/configs/sim/route_350m.yaml" ]; then
   step simulate_route "$BIN/vins_simulate" --scenario "$ROOT/configs/sim/route_350m.yaml" --out "$OUT/route" --seed "$SEED"
-  ROUTE_H5="$(ls "$OUT"/route/*.h5 | head -1)"
+  ROUTE_H5="$OUT/route/route_350m.h5"
   step vins_route_foot "$BIN/vins_zupt" --input "$ROUTE_H5" --config "$ROOT/configs/vins_sim_go1.yaml" \
     --out "$OUT/runs/route_foot.tum" --metrics "$OUT/metrics/vins_route_foot.json"
+  # The foot IMU unit's calibration recording (route_350m.yaml `imu_calibration`), then the
+  # route again with its scale / cross-axis matrices applied.
+  if have vins_calibrate_imu && [ -f "$OUT/route/route_350m_imu_calibration.h5" ]; then
+    step calibrate_foot_imu "$BIN/vins_calibrate_imu" --input "$OUT/route/route_350m_imu_calibration.h5" \
+      --sensor foot --out "$OUT/route/foot_imu_calibration.yaml" \
+      && step vins_route_foot_calibrated "$BIN/vins_zupt" --input "$ROUTE_H5" --config "$ROOT/configs/vins_sim_go1.yaml" \
+        --imu-calibration "$OUT/route/foot_imu_calibration.yaml" --out "$OUT/runs/route_foot_calibrated.tum" \
+        --metrics "$OUT/metrics/vins_route_foot_calibrated.json" || true
+  fi
   if [ -f "$OUT/models/models.yaml" ]; then
     step vins_route_virtual "$BIN/vins_zupt" --input "$ROUTE_H5" --config "$ROOT/configs/vins_virtual_go1.yaml" --virtual-imu \
       --models "$OUT/models" --out "$OUT/runs/route_virtual.tum" --metrics "$OUT/metrics/vins_route_virtual.json" \

@@ -46,11 +46,14 @@ struct Biquad {
 };
 
 // Applies the triad errors on the grid (in place), returns nothing; rng drives all draws.
-void CorruptTriad(const TriadErrorSpec& e, double dt, MatX3& y, std::mt19937_64& rng) {
+void CorruptTriad(const TriadErrorSpec& e, double dt, MatX3& y, std::mt19937_64& rng,
+                  const Eigen::Matrix3d* forced_M, Eigen::Matrix3d* used_M) {
   std::normal_distribution<double> n01(0.0, 1.0);
   Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) M(i, j) += (i == j ? e.scale_sigma : e.cross_axis_sigma) * n01(rng);
+  if (forced_M) M = *forced_M;
+  if (used_M) *used_M = M;
   Eigen::Vector3d b_on, b_gm, b_rw = Eigen::Vector3d::Zero();
   for (int i = 0; i < 3; ++i) {
     b_on[i] = e.turn_on_sigma * n01(rng);
@@ -202,12 +205,15 @@ ClockTruth DrawClock(const ClockSpec& spec, std::mt19937_64& rng) {
 
 ImuStream SimulateImu(const ImuSpec& spec, const IdealImuSignal& signal, const ClockTruth& clock,
                       double tau_begin, double tau_end, std::mt19937_64& rng,
-                      const std::string& clock_name) {
+                      const std::string& clock_name, const ImuUnitErrors* forced,
+                      ImuUnitErrors* drawn) {
   VINS_CHECK(signal.f_s.rows() == signal.omega_s.rows() && signal.f_s.rows() > 8, "signal grid too short");
   MatX3 f = signal.f_s, w = signal.omega_s;
   if (spec.enable_errors) {
-    CorruptTriad(spec.acc, signal.dt, f, rng);
-    CorruptTriad(spec.gyro, signal.dt, w, rng);
+    ImuUnitErrors used;
+    CorruptTriad(spec.acc, signal.dt, f, rng, forced ? &forced->acc : nullptr, &used.acc);
+    CorruptTriad(spec.gyro, signal.dt, w, rng, forced ? &forced->gyro : nullptr, &used.gyro);
+    if (drawn) *drawn = used;
     const Biquad lp_a = Biquad::Butterworth(spec.acc.bandwidth_hz, 1.0 / signal.dt);
     const Biquad lp_g = Biquad::Butterworth(spec.gyro.bandwidth_hz, 1.0 / signal.dt);
     for (int i = 0; i < 3; ++i) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "vins/common/atomic_file.hpp"
@@ -22,6 +23,7 @@ std::string ScenarioSummary::ToJson() const {
     nlohmann::json e;
     e["name"] = s.name;
     e["file"] = s.file;
+    if (!s.calibration_file.empty()) e["calibration_file"] = s.calibration_file;
     e["duration_s"] = s.duration_s;
     e["distance_m"] = s.distance_m;
     e["torso_samples"] = s.torso_samples;
@@ -65,13 +67,22 @@ ScenarioSummary RunScenario(const Scenario& scenario, const std::string& out_dir
     if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), ss.name) == options.only.end())
       continue;
     const auto t0 = Clock::now();
-    const Recording rec = SimulateSession(scenario.config, ss);
+    SessionImuUnits units;
+    const Recording rec = SimulateSession(scenario.config, ss, &units);
+    std::optional<Recording> calibration;
+    if (scenario.imu_calibration)
+      calibration = SimulateImuCalibration(scenario.config, *scenario.imu_calibration, units,
+                                           ss.seed ^ 0xCA1ULL, ss.name + "_imu_calibration");
     const auto t1 = Clock::now();
     SessionSummary s;
     s.name = ss.name;
     if (options.write_files) {
       s.file = out_dir + "/" + ss.name + ".h5";
       WriteRecordingH5(rec, s.file);
+      if (calibration) {
+        s.calibration_file = out_dir + "/" + calibration->name + ".h5";
+        WriteRecordingH5(*calibration, s.calibration_file);
+      }
     }
     const RecordingTruth& tr = *rec.truth;
     s.duration_s = tr.tau[tr.tau.size() - 1];

@@ -330,6 +330,22 @@ Scenario ParseScenario(YamlMap& root, std::optional<std::uint64_t> seed_override
       throw InputError(root.file(), "sessions", "duplicate session name '" + s.name + "'");
   }
   if (sc.sessions.empty()) throw InputError(root.file(), "sessions", "the scenario has no sessions");
+  if (root.Has("imu_calibration")) {
+    YamlMap cm = root.Child("imu_calibration");
+    ImuCalibrationMotion c;
+    std::int64_t poses = c.poses;
+    cm.Read("poses", poses);
+    c.poses = static_cast<int>(poses);
+    cm.Read("first_hold_s", c.first_hold_s);
+    cm.Read("hold_s", c.hold_s);
+    cm.Read("turn_s", c.turn_s);
+    cm.Read("min_turn_deg", c.min_turn_deg);
+    cm.Read("max_turn_deg", c.max_turn_deg);
+    cm.Finish();
+    std::string why;
+    if (!c.IsValid(&why)) throw InputError(root.file(), "imu_calibration", why);
+    sc.imu_calibration = c;
+  }
   root.Finish();
   return sc;
 }

@@ -77,7 +77,8 @@ Trajectory BuildSessionTrajectory(const SimConfig& config, const SessionSpec& se
   return Trajectory::Build(session.route, config.motion, config.gaits, Mix(session.seed), config.robot);
 }
 
-Recording SimulateSession(const SimConfig& config, const SessionSpec& session) {
+Recording SimulateSession(const SimConfig& config, const SessionSpec& session,
+                          SessionImuUnits* units) {
   std::string why;
   if (!config.IsValid(&why)) throw InputError("simulator config: " + why);
   const Trajectory traj = BuildSessionTrajectory(config, session);
@@ -117,8 +118,11 @@ Recording SimulateSession(const SimConfig& config, const SessionSpec& session) {
   rec.name = session.name;
   rec.source = "vins_simulate seed " + std::to_string(session.seed);
   rec.hardware_synced = false;
-  rec.torso = SimulateImu(config.torso_imu, torso_sig, c_torso, 0.0, T, rng_torso, "torso");
-  rec.foot = SimulateImu(config.foot_imu, foot_sig, c_foot, 0.0, T, rng_foot, "foot");
+  SessionImuUnits drawn;
+  rec.torso = SimulateImu(config.torso_imu, torso_sig, c_torso, 0.0, T, rng_torso, "torso", nullptr,
+                          &drawn.torso);
+  rec.foot = SimulateImu(config.foot_imu, foot_sig, c_foot, 0.0, T, rng_foot, "foot", nullptr, &drawn.foot);
+  if (units) *units = drawn;
   for (const GaitSwitch& sw : traj.gait_switches()) rec.gait_events.push_back({c_torso.ToSensor(sw.tau), sw.gait});
 
   RecordingTruth truth;
@@ -145,6 +149,101 @@ Recording SimulateSession(const SimConfig& config, const SessionSpec& session) {
   truth.torso_clock = {c_torso.offset_s, c_torso.drift_ppm};
   truth.foot_clock = {c_foot.offset_s, c_foot.drift_ppm};
   // t_torso = (1+dt) tau + ot, tau = (t_foot - of) / (1+df)  =>  t_torso = r t_foot + (ot - r of).
+  const double r = (1 + c_torso.drift_ppm * 1e-6) / (1 + c_foot.drift_ppm * 1e-6);
+  truth.foot_to_torso = {c_torso.offset_s - r * c_foot.offset_s, (r - 1) * 1e6};
+  rec.truth = std::move(truth);
+  return rec;
+}
+
+bool ImuCalibrationMotion::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(poses >= 10 && poses <= 1000)) return fail("imu_calibration.poses must be in [10, 1000]");
+  if (!(first_hold_s >= hold_s && hold_s >= 1.0)) return fail("imu_calibration: need first_hold_s >= hold_s >= 1 s");
+  if (!(turn_s >= 0.5)) return fail("imu_calibration.turn_s must be >= 0.5 s");
+  if (!(min_turn_deg > 0 && max_turn_deg >= min_turn_deg && max_turn_deg <= 180))
+    return fail("imu_calibration: need 0 < min_turn_deg <= max_turn_deg <= 180");
+  return true;
+}
+
+Recording SimulateImuCalibration(const SimConfig& config, const ImuCalibrationMotion& motion,
+                                 const SessionImuUnits& units, std::uint64_t seed,
+                                 const std::string& name) {
+  std::string why;
+  if (!config.IsValid(&why)) throw InputError("simulator config: " + why);
+  if (!motion.IsValid(&why)) throw InputError(why);
+  // The attitude schedule: rest k from start_k for hold_k, then a turn by Exp(axis_k angle_k).
+  std::mt19937_64 rng_motion(Mix(seed ^ 0xCA11B8A7EULL));
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  struct Turn {
+    double t0;
+    Eigen::Quaterniond q0;
+    Eigen::Vector3d axis;
+    double angle;
+  };
+  std::vector<Turn> turns;
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  double t = motion.first_hold_s;
+  for (int k = 1; k < motion.poses; ++k) {
+    Eigen::Vector3d axis(n01(rng_motion), n01(rng_motion), n01(rng_motion));
+    axis.normalize();
+    const double deg = motion.min_turn_deg + (motion.max_turn_deg - motion.min_turn_deg) * u01(rng_motion);
+    turns.push_back({t, q, axis, deg * M_PI / 180.0});
+    q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180.0, axis))).normalized();
+    t += motion.turn_s + motion.hold_s;
+  }
+  const double T = t;
+  const auto attitude = [&](double tau) {
+    // The last turn that started at or before tau (turns are in time order).
+    auto it = std::upper_bound(turns.begin(), turns.end(), tau,
+                               [](double x, const Turn& tr) { return x < tr.t0; });
+    if (it == turns.begin()) return Eigen::Quaterniond::Identity();
+    const Turn& tr = *(it - 1);
+    const double s = std::clamp((tau - tr.t0) / motion.turn_s, 0.0, 1.0);
+    const double profile = s * s * (3 - 2 * s);  // smoothstep: zero rate at both ends
+    return (tr.q0 * Eigen::Quaterniond(Eigen::AngleAxisd(profile * tr.angle, tr.axis))).normalized();
+  };
+  const double dt = 1.0 / config.grid_rate_hz;
+  const double tau0 = -0.5;
+  const auto n = static_cast<Eigen::Index>(std::ceil((T - tau0) / dt)) + 4;
+  const IdealImuSignal sig = IdealSignal(
+      [&](double tau) {
+        Pose p;
+        p.p_w = Eigen::Vector3d::Zero();
+        p.q_w = attitude(tau);
+        return p;
+      },
+      tau0, dt, n);
+  std::mt19937_64 rng_clock(Mix(seed ^ 0xC10C4ULL));
+  std::mt19937_64 rng_torso(Mix(seed ^ 0x7025011ULL));
+  std::mt19937_64 rng_foot(Mix(seed ^ 0xF007ULL));
+  const ClockTruth c_torso = DrawClock(config.torso_imu.clock, rng_clock);
+  const ClockTruth c_foot = DrawClock(config.foot_imu.clock, rng_clock);
+  Recording rec;
+  rec.name = name;
+  rec.source = "vins_simulate imu calibration seed " + std::to_string(seed);
+  rec.torso = SimulateImu(config.torso_imu, sig, c_torso, 0.0, T, rng_torso, "torso", &units.torso);
+  rec.foot = SimulateImu(config.foot_imu, sig, c_foot, 0.0, T, rng_foot, "foot", &units.foot);
+  rec.gait_events.push_back({c_torso.ToSensor(0.0), Gait::kWalk});  // the recording format wants one
+  RecordingTruth truth;
+  const auto k = static_cast<Eigen::Index>(std::floor(T * config.truth_rate_hz)) + 1;
+  truth.tau.resize(k);
+  truth.p_w_torso = MatX3::Zero(k, 3);
+  truth.p_w_foot = MatX3::Zero(k, 3);
+  truth.q_w_torso.resize(k, 4);
+  truth.foot_contact.assign(static_cast<std::size_t>(k), 0);
+  truth.gait.assign(static_cast<std::size_t>(k), 0);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    truth.tau[i] = static_cast<double>(i) / config.truth_rate_hz;
+    const Eigen::Quaterniond qa = attitude(truth.tau[i]);
+    truth.q_w_torso.row(i) << qa.w(), qa.x(), qa.y(), qa.z();
+  }
+  truth.q_w_foot = truth.q_w_torso;
+  truth.torso_clock = {c_torso.offset_s, c_torso.drift_ppm};
+  truth.foot_clock = {c_foot.offset_s, c_foot.drift_ppm};
   const double r = (1 + c_torso.drift_ppm * 1e-6) / (1 + c_foot.drift_ppm * 1e-6);
   truth.foot_to_torso = {c_torso.offset_s - r * c_foot.offset_s, (r - 1) * 1e6};
   rec.truth = std::move(truth);

@@ -80,13 +80,24 @@ struct IdealImuSignal {
   MatX3 omega_s;  ///< [rad/s] angular rate in the sensor frame
 };
 
+/// The errors that belong to a physical IMU unit rather than to a power-up: the matrices
+/// (I + S + M) of each triad. A session draws them with its other errors; a second recording
+/// of the same unit (an IMU calibration, SimulateImuCalibration) forces them back in.
+struct ImuUnitErrors {
+  Eigen::Matrix3d acc = Eigen::Matrix3d::Identity();   ///< f_measured = acc f + ...
+  Eigen::Matrix3d gyro = Eigen::Matrix3d::Identity();  ///< omega_measured = gyro omega + ...
+};
+
 /// Draws a session's clock (offset, drift) from the spec.
 ClockTruth DrawClock(const ClockSpec& spec, std::mt19937_64& rng);
 
 /// Produces the recorded stream of one IMU over true times [tau_begin, tau_end]. The signal
 /// grid must cover [tau_begin - 0.2 s, tau_end] (filter settling). Deterministic for the rng.
+/// `forced`: use these unit matrices instead of the drawn ones (the draws still happen, so
+/// every other random quantity stays as it was); `drawn`: receives the matrices used.
 ImuStream SimulateImu(const ImuSpec& spec, const IdealImuSignal& signal, const ClockTruth& clock,
                       double tau_begin, double tau_end, std::mt19937_64& rng,
-                      const std::string& clock_name);
+                      const std::string& clock_name, const ImuUnitErrors* forced = nullptr,
+                      ImuUnitErrors* drawn = nullptr);
 
 }  // namespace vins::sim

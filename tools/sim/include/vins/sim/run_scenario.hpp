@@ -13,6 +13,7 @@ namespace vins::sim {
 struct SessionSummary {
   std::string name;
   std::string file;
+  std::string calibration_file;  ///< the IMU calibration recording (scenario `imu_calibration`)
   double duration_s = 0;     ///< [s] true duration
   double distance_m = 0;     ///< [m] travelled along the path
   long torso_samples = 0, foot_samples = 0;

@@ -32,6 +32,9 @@ struct Scenario {
   std::uint64_t seed = 1;
   SimConfig config;
   std::vector<SessionSpec> sessions;  ///< explicit sessions, then generated ones
+  /// `imu_calibration:` present: each session also gets DIR/<session>_imu_calibration.h5, a
+  /// calibration recording of the same two IMU units (SimulateImuCalibration).
+  std::optional<ImuCalibrationMotion> imu_calibration;
 };
 
 /// Reads robot, motion, gaits, imu, grid_rate_hz, truth_rate_hz from a scenario's root map
