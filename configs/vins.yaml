@@ -5,6 +5,7 @@ rate_hz: 200                 # expected foot-IMU rate; the median rate must be w
 rate_tolerance: 0.1
 nominal_dt: false            # integrate with the time stamps (true: 1/rate_hz, as PyShoe)
 gyro_samples: point         # gyro sample = rate at t_k; the interval uses the trapezoid (zupt_navigator.hpp). PyShoe, one config: median ratio 1.18 / worst 0.399 m (interval: 1.21 / 0.400 m)
+coning_correction: true     # Bortz rotation vector from 3 point samples instead of the trapezoid (zupt_navigator.hpp): PyShoe median 1.180 -> 1.171, worst 0.399 m
 gravity_mps2: 9.8029         # 0: use |f| measured during the still alignment
 zero_angular_rate: false     # also a zero angular-rate update at stance samples
 covariance_step: 4           # covariance propagated (and ZUPTs applied) every N samples (1: PyShoe)

@@ -25,6 +25,9 @@ rate_hz: 200
 rate_tolerance: 0.1
 nominal_dt: false
 gyro_samples: point    # the simulated ICM-20948 reports instantaneous (low-passed) rates: trapezoid per interval.
+coning_correction: true  # ... or rather the Bortz rotation vector (parabola + coning term, zupt_navigator.hpp): the calf
+                         # pitches and rolls at once. Route, calibrated foot, seeds 1-6 / default: 0.57 0.26 0.47 0.26 0.18
+                         # 0.47 / 1.59 % against the trapezoid's 1.02 0.33 1.10 0.87 0.59 0.61 / 2.26 % (README "VINS")
                        # Sampled as the interval's rate, the attitude leads half a sample and strides come out
                        # short: stride length / true, default seed, corridor 0.980 -> 1.001, court 0.978 -> 0.997;
                        # route with the sensor errors off 0.987 -> 1.000 (route end error is yaw-bound, unchanged)

@@ -71,9 +71,11 @@ int main(int argc, char** argv) {
       }
 
     nlohmann::json cases = nlohmann::json::array();
-    auto bench = [&](const std::string& name, bool biases, int step, bool store, bool point = false) {
+    auto bench = [&](const std::string& name, bool biases, int step, bool store, bool point = false,
+                     bool coning = false) {
       auto cfg = BenchConfig(biases, step);
       cfg.gyro_point_samples = point;  // gyro_samples: point (configs/vins.yaml, vins_sim_go1.yaml)
+      cfg.coning_correction = coning;  // coning_correction: true (the same two configs)
       double best = 1e300, best_wall = 1e300;  // CPU seconds of this thread's process, wall
       size_t strides = 0;
       for (int r = 0; r < repeats; ++r) {
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
       std::printf("%-40s cpu %7.3f s  %6.2f M samples/s  (wall %7.3f s; %zu strides)\n", name.c_str(), best,
                   rate / 1e6, best_wall, strides);
       cases.push_back({{"case", name}, {"states", biases ? 15 : 9}, {"covariance_step", step},
-                       {"store_samples", store}, {"gyro_point_samples", point},
+                       {"store_samples", store}, {"gyro_point_samples", point}, {"coning_correction", coning},
                        {"cpu_seconds", best}, {"wall_seconds", best_wall},
                        {"samples_per_cpu_s", rate},
                        {"strides", strides}});
@@ -112,6 +114,7 @@ int main(int argc, char** argv) {
     bench("navigator 15-state, cov every sample", true, 1, false);
     bench("navigator 9-state, cov every 4 samples", false, 4, false);
     bench("navigator 9-state, cov every 4, point", false, 4, false, true);
+    bench("navigator 9-state, cov every 4, point + coning (shipped)", false, 4, false, true, true);
     bench("navigator 15-state, cov every 4 samples", true, 4, false);
     bench("navigator 15-state, cov every 4, stored", true, 4, true);
     if (!out.empty()) {

@@ -47,6 +47,7 @@ NavigatorConfig ParseNavigatorConfig(YamlMap& root) {
       root.Fail("gyro_samples", "'" + conv + "' must be interval or point");
     c.gyro_point_samples = conv == "point";
   }
+  root.Read("coning_correction", c.coning_correction);
   root.Read("gravity_mps2", c.gravity_mps2);
   root.Read("zero_angular_rate", c.zero_angular_rate);
   root.Read("covariance_step", c.covariance_step);

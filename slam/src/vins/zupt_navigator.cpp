@@ -9,6 +9,20 @@
 
 namespace vins::ins {
 
+Eigen::Vector3d IntervalRate(const Eigen::Vector3d& w_prev2, const Eigen::Vector3d& w_prev,
+                             const Eigen::Vector3d& w, const Eigen::Vector3d& bias, double prev_dt,
+                             double dt, bool point, bool coning) {
+  if (!point) return w;
+  if (!coning) return 0.5 * (w_prev + w);
+  // phi / dt (header): the parabola's mean over the interval, or the trapezoid's when the
+  // previous spacing differs; plus the coning term, all with bias-corrected rates (the
+  // mechanization subtracts the bias from what is returned, so it is added back once).
+  const bool even = std::abs(prev_dt - dt) <= 0.1 * dt;
+  const Eigen::Vector3d mean = even ? Eigen::Vector3d((-w_prev2 + 8.0 * w_prev + 5.0 * w) / 12.0)
+                                    : Eigen::Vector3d(0.5 * (w_prev + w));
+  return mean + dt / 12.0 * (w_prev - bias).cross(w - bias);
+}
+
 std::string NavigatorConfig::IsValid() const {
   if (!(rate_hz > 0)) return "rate_hz must be > 0";
   if (!(rate_tolerance > 0)) return "rate_tolerance must be > 0";
@@ -16,6 +30,8 @@ std::string NavigatorConfig::IsValid() const {
   if (covariance_step < 1) return "covariance_step must be >= 1";
   if (min_stance_samples < 1) return "min_stance_samples must be >= 1";
   if (contact_radius_m < 0) return "zupt_contact_radius_m must be >= 0";
+  if (coning_correction && !gyro_point_samples)
+    return "coning_correction needs gyro_samples: point (an interval sample carries no coning information)";
   if (!(noise.sigma_acc_mps2 > 0) || !(noise.sigma_gyro_radps > 0) || !(noise.sigma_zupt_mps > 0) ||
       !(noise.sigma_zaru_radps > 0))
     return "filter noise sigmas must be > 0";
@@ -122,8 +138,11 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
     const Eigen::Vector3d f_b = foot.acc.row(k).transpose();
     const Eigen::Vector3d w_b = foot.gyro.row(k).transpose();
     // The interval's rate (NavigatorConfig::gyro_point_samples): trapezoid of point samples.
+    const Eigen::Index k2 = k >= 2 ? k - 2 : k - 1;
+    const double prev_dt = k >= 2 ? (config.nominal_dt ? dt_nominal : foot.t[k - 1] - foot.t[k2]) : -1.0;
     const Eigen::Vector3d w_interval =
-        config.gyro_point_samples ? Eigen::Vector3d(0.5 * (w_b + foot.gyro.row(k - 1).transpose())) : w_b;
+        IntervalRate(foot.gyro.row(k2).transpose(), foot.gyro.row(k - 1).transpose(), w_b,
+                     filter.state().bg_b, prev_dt, dt, config.gyro_point_samples, config.coning_correction);
     const bool boundary = step == 1 || (k % step) == 0;
     if (step == 1) filter.Predict(f_b, w_interval, dt);
     else filter.PredictStateOnly(f_b, w_interval, dt);

@@ -30,6 +30,14 @@ struct NavigatorConfig {
   ///    ~6 rad/s in swing this tilts gravity into the stride and shortens it by 1.3 % (simulated
   ///    foot with its sensor errors off; 2 % with them on), see configs/vins_sim_go1.yaml.
   bool gyro_point_samples = false;
+  /// With point samples: the interval's rotation vector from the Bortz equation (Bortz 1971;
+  /// Savage, JGCD 1998), phi = int w dt + 1/2 int alpha x w dt, instead of the trapezoid. The
+  /// rate over (t_{k-1}, t_k] is the parabola through w_{k-2}, w_{k-1}, w_k, whose integral is
+  /// dt (-w_{k-2} + 8 w_{k-1} + 5 w_k) / 12, and the coning term is dt^2 / 12 (w_{k-1} x w_k).
+  /// The trapezoid misses both: a calf that pitches and rolls at once drifts in yaw by them
+  /// (tests/slam/gyro_samples_test: 6.4 deg per minute of 2 Hz coning at 200 Hz, against
+  /// 0.003 deg; the simulated route with a calibrated foot IMU: README "VINS").
+  bool coning_correction = false;
   double gravity_mps2 = 0;           ///< [m/s^2] gravity; 0: measured during alignment
   AlignmentConfig alignment;
   EskfNoise noise;
@@ -44,6 +52,15 @@ struct NavigatorConfig {
   int min_stance_samples = 3;        ///< [samples] shorter stance runs do not start a stride
   std::string IsValid() const;
 };
+
+/// The rate the mechanization integrates over (t_{k-1}, t_k] (it subtracts `bias` and multiplies
+/// by dt): the sample itself (interval samples), the trapezoid of the two point samples, or with
+/// `coning` the Bortz rotation vector over dt (NavigatorConfig::coning_correction) computed from
+/// the bias-corrected w_{k-2}, w_{k-1}, w_k. `w_prev2` is used only when `prev_dt` (the spacing
+/// of w_{k-2} and w_{k-1}) is within 10 % of dt (a dropped sample: the trapezoid's part instead).
+Eigen::Vector3d IntervalRate(const Eigen::Vector3d& w_prev2, const Eigen::Vector3d& w_prev,
+                             const Eigen::Vector3d& w, const Eigen::Vector3d& bias, double prev_dt,
+                             double dt, bool point, bool coning);
 
 /// Filter output at one input sample.
 struct NavSample {
