@@ -32,7 +32,7 @@ std::vector<Rest> FindRests(const ImuStream& s, const ImuCalibrationConfig& c) {
   std::vector<Rest> rests;
   Eigen::Index start = -1;
   const auto trim = static_cast<Eigen::Index>(std::lround(c.rest_trim_s / dt));
-  auto close = [&](Eigen::Index b, Eigen::Index e) {
+  auto add_rest = [&](Eigen::Index b, Eigen::Index e) {
     if (s.t[e - 1] - s.t[b] < c.min_rest_s) return;
     Rest r;
     r.begin = b + trim;
@@ -47,11 +47,11 @@ std::vector<Rest> FindRests(const ImuStream& s, const ImuCalibrationConfig& c) {
     const bool still = (csum[b] - csum[a]) / static_cast<double>(b - a) < c.rest_max_rate;
     if (still && start < 0) start = i;
     if (!still && start >= 0) {
-      close(start, i);
+      add_rest(start, i);
       start = -1;
     }
   }
-  if (start >= 0) close(start, n);
+  if (start >= 0) add_rest(start, n);
   return rests;
 }
 
