@@ -91,6 +91,10 @@ def main():
         cal = os.path.join(tmp, "foot_cal.yaml")
         r = subprocess.run([cal_bin, "--input", cal_h5, "--sensor", "foot", "--out", cal], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
+        # A walk is no calibration recording: too few rests, a clear error, exit 2, no output.
+        bad = os.path.join(tmp, "bad_cal.yaml")
+        r = subprocess.run([cal_bin, "--input", h5, "--sensor", "foot", "--out", bad], capture_output=True, text=True)
+        assert r.returncode == 2 and "rests" in r.stderr and not os.path.exists(bad), (r.returncode, r.stderr)
         tum_c, m_c = os.path.join(tmp, "rc.tum"), os.path.join(tmp, "mc.json")
         r = subprocess.run([zupt, "--input", h5, "--config", os.path.join(SRC, "configs/vins_sim_go1.yaml"),
                             "--imu-calibration", cal, "--out", tum_c, "--metrics", m_c], capture_output=True, text=True)

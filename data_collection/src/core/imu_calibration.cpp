@@ -129,11 +129,14 @@ ImuCalibration CalibrateImu(const ImuStream& s, const ImuCalibrationConfig& c, c
   if (!err.empty()) throw InputError(what, "calibration config", err);
   if (s.size() < 100) throw InputError(what, "samples", "too few samples (" + std::to_string(s.size()) + ")");
   if (!s.acc.allFinite() || !s.gyro.allFinite()) throw InputError(what, "samples", "non-finite values");
-  const double g_mean = s.acc.rowwise().norm().mean();
-  if (g_mean < 0.5 * c.gravity_mps2 || g_mean > 2 * c.gravity_mps2)
-    throw InputError(what, "acc", "mean |a| is " + std::to_string(g_mean) +
-                                      ", not near g: the accelerometer must be in m/s^2");
   const std::vector<Rest> rests = FindRests(s, c);
+  if (!rests.empty()) {  // units: at rest the accelerometer reads |g|
+    double g_rest = 0;
+    for (const Rest& r : rests) g_rest += r.acc.norm() / static_cast<double>(rests.size());
+    if (g_rest < 0.5 * c.gravity_mps2 || g_rest > 2 * c.gravity_mps2)
+      throw InputError(what, "acc", "|a| at rest is " + std::to_string(g_rest) +
+                                        ", not near g: the accelerometer must be in m/s^2");
+  }
   if (static_cast<int>(rests.size()) < c.min_rests)
     throw InputError(what, "rests", "found " + std::to_string(rests.size()) + " rests of at least " +
                                         std::to_string(c.min_rest_s) + " s, need " +
