@@ -38,6 +38,21 @@ void YamlMap::Fail(const std::string& key, const std::string& problem) const {
   throw InputError(file_, KeyPath(key), problem);
 }
 
+bool YamlMap::ReadNumbers(const std::string& key, std::size_t n, std::vector<double>& value) {
+  std::vector<double> v;
+  if (!Read(key, v)) return false;
+  if (v.size() != n)
+    Fail(key, "must be a list of " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
+  value = std::move(v);
+  return true;
+}
+
+std::vector<double> YamlMap::RequireNumbers(const std::string& key, std::size_t n) {
+  std::vector<double> v;
+  if (!ReadNumbers(key, n, v)) Fail(key, "required key is missing");
+  return v;
+}
+
 bool YamlMap::Has(const std::string& key) const {
   return node_ && node_.IsMap() && node_[key] && !node_[key].IsNull();
 }

@@ -28,11 +28,8 @@ std::string Row3(const Eigen::Vector3d& v) {
 }
 
 Eigen::Matrix3d ReadMatrix(YamlMap& m, const std::string& key) {
-  std::vector<double> v;
-  m.Require(key, v);
-  if (v.size() != 9) m.Fail(key, "must be 9 numbers (row-major 3x3), got " + std::to_string(v.size()));
-  Eigen::Matrix3d M;
-  for (int i = 0; i < 9; ++i) M(i / 3, i % 3) = v[static_cast<std::size_t>(i)];
+  const std::vector<double> v = m.RequireNumbers(key, 9);  // row-major 3x3
+  const Eigen::Matrix3d M = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data());
   if (!M.allFinite()) m.Fail(key, "non-finite entry");
   if (std::abs(M.determinant() - 1) > 0.2)
     m.Fail(key, "determinant " + std::to_string(M.determinant()) + " is not near 1 (not a calibration matrix)");
@@ -41,9 +38,7 @@ Eigen::Matrix3d ReadMatrix(YamlMap& m, const std::string& key) {
 
 Eigen::Vector3d ReadVector(YamlMap& m, const std::string& key) {
   std::vector<double> v;
-  if (!m.Read(key, v)) return Eigen::Vector3d::Zero();
-  if (v.size() != 3) m.Fail(key, "must be 3 numbers, got " + std::to_string(v.size()));
-  return Eigen::Vector3d(v[0], v[1], v[2]);
+  return m.ReadNumbers(key, 3, v) ? Eigen::Vector3d(v[0], v[1], v[2]) : Eigen::Vector3d::Zero();
 }
 
 }  // namespace

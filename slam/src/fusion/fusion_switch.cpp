@@ -62,16 +62,10 @@ bool FusionSwitch::Update(const lins::DegeneracyResult& d, int degenerate_dims,
 
 Eigen::Matrix3Xd DegenerateSubspace(const lins::DegeneracyResult& d, double ratio,
                                     double max_information) {
-  const double lmax = d.eig_F[2];
-  const auto weak_enough = [&](double lambda) { return max_information <= 0 || lambda < max_information; };
-  Eigen::Matrix3Xd U(3, 0);
-  for (int i = 0; i < 3; ++i) {
-    if (lmax > 0 && d.eig_F[i] < ratio * lmax && weak_enough(d.eig_F[i])) {
-      U.conservativeResize(3, U.cols() + 1);
-      U.col(U.cols() - 1) = d.U_F.col(i).normalized();
-    }
-  }
-  if (U.cols() == 0 && d.degenerate && d.dir_w.norm() > 0.5 && weak_enough(d.eig_F[0])) {
+  Eigen::Matrix3Xd U = lins::WeakDirections(d, ratio, max_information);
+  for (Eigen::Index i = 0; i < U.cols(); ++i) U.col(i).normalize();
+  const bool weak_enough = max_information <= 0 || d.eig_F[0] < max_information;
+  if (U.cols() == 0 && d.degenerate && d.dir_w.norm() > 0.5 && weak_enough) {
     U.resize(3, 1);
     U.col(0) = d.dir_w.normalized();
   }

@@ -63,12 +63,22 @@ DegeneracyResult AnalyzeDegeneracy(const std::vector<Constraint>& cs, const Eige
   return r;
 }
 
+Eigen::Matrix3Xd WeakDirections(const DegeneracyResult& d, double ratio, double max_information) {
+  Eigen::Matrix3Xd W(3, 0);
+  if (!(d.eig_F(2) > 0)) return W;  // no constraints at all: no direction to single out
+  for (int e = 0; e < 2; ++e)
+    if (d.eig_F(e) < ratio * d.eig_F(2) && (max_information <= 0 || d.eig_F(e) < max_information)) {
+      W.conservativeResize(3, W.cols() + 1);
+      W.col(W.cols() - 1) = d.U_F.col(e);
+    }
+  return W;
+}
+
 Eigen::Matrix3d WeakDirectionProjector(const DegeneracyResult& d, double ratio,
                                        double max_information) {
   Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
-  for (int e = 0; e < 2; ++e)
-    if (d.eig_F(e) < ratio * d.eig_F(2) && (max_information <= 0 || d.eig_F(e) < max_information))
-      D += d.U_F.col(e) * d.U_F.col(e).transpose();
+  const Eigen::Matrix3Xd W = WeakDirections(d, ratio, max_information);
+  for (Eigen::Index i = 0; i < W.cols(); ++i) D += W.col(i) * W.col(i).transpose();
   return D;
 }
 

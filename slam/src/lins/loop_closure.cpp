@@ -243,9 +243,7 @@ bool LoopClosure::TryClose(int k, LoopEvent& ev, Eigen::Isometry3d& T_w_k_reg) c
   ev.inliers = icp.inliers;
   ev.rms_m = icp.rms_m;
   ev.eig_ratio = icp.eig_ratio;
-  T_w_k_reg.setIdentity();
-  T_w_k_reg.linear() = R;
-  T_w_k_reg.translation() = p;
+  T_w_k_reg = icp.T_w_b;
   ev.shift_m = p - cur.T_w_b.translation();
   ev.shift_yaw_deg = WrapAngle(YawOf(R) - YawOf(cur.T_w_b.linear())) / kDeg;
   const double shift_deg = Eigen::AngleAxisd(cur.T_w_b.linear().transpose() * R).angle() / kDeg;

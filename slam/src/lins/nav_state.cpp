@@ -81,9 +81,7 @@ StateCov ProcessNoise(const ImuNoise& n, double dt) {
 }
 
 Eigen::Matrix3d TiltErrorPerAccBias(const Eigen::Vector3d& f_b) {
-  Eigen::Matrix3d A;
-  A << 0, -f_b.z(), f_b.y(), f_b.z(), 0, -f_b.x(), -f_b.y(), f_b.x(), 0;
-  return A / f_b.squaredNorm();
+  return Skew(f_b) / f_b.squaredNorm();  // A = [f_b]x / |f_b|^2 (header)
 }
 
 }  // namespace vins::lins

@@ -54,10 +54,7 @@ NavigatorConfig ParseNavigatorConfig(YamlMap& root) {
   root.Read("min_stance_samples", c.min_stance_samples);
   root.Read("zupt_lever_arm", c.zupt_lever_arm);
   std::vector<double> lever;
-  if (root.Read("zupt_lever_arm_b_m", lever)) {
-    if (lever.size() != 3) root.Fail("zupt_lever_arm_b_m", "needs 3 numbers [x, y, z]");
-    c.lever_arm_b = Eigen::Vector3d(lever[0], lever[1], lever[2]);
-  }
+  if (root.ReadNumbers("zupt_lever_arm_b_m", 3, lever)) c.lever_arm_b = Eigen::Vector3d(lever[0], lever[1], lever[2]);
   root.Read("zupt_contact_radius_m", c.contact_radius_m);
   {
     YamlMap a = root.Child("alignment");

@@ -137,7 +137,8 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
     const double dt = config.nominal_dt ? dt_nominal : foot.t[k] - foot.t[k - 1];
     const Eigen::Vector3d f_b = foot.acc.row(k).transpose();
     const Eigen::Vector3d w_b = foot.gyro.row(k).transpose();
-    // The interval's rate (NavigatorConfig::gyro_point_samples): trapezoid of point samples.
+    // The interval's rate (NavigatorConfig::gyro_point_samples, coning_correction): the sample,
+    // the trapezoid of two point samples, or the Bortz vector over three.
     const Eigen::Index k2 = k >= 2 ? k - 2 : k - 1;
     const double prev_dt = k >= 2 ? (config.nominal_dt ? dt_nominal : foot.t[k - 1] - foot.t[k2]) : -1.0;
     const Eigen::Vector3d w_interval =

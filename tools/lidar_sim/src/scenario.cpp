@@ -15,9 +15,7 @@ namespace {
 
 void ReadVec3(YamlMap& m, const std::string& key, Eigen::Vector3d& v) {
   std::vector<double> x;
-  if (!m.Read(key, x)) return;
-  if (x.size() != 3) m.Fail(key, "must be a list of 3 numbers");
-  v = Eigen::Vector3d(x[0], x[1], x[2]);
+  if (m.ReadNumbers(key, 3, x)) v = Eigen::Vector3d(x[0], x[1], x[2]);
 }
 
 Eigen::Isometry3d ToIso(const sim::Pose& p) {

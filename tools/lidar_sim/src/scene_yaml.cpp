@@ -9,9 +9,7 @@ namespace vins::lidar_sim {
 namespace {
 
 Eigen::Vector3d ReadVec3(YamlMap& m, const std::string& key) {
-  std::vector<double> v;
-  m.Require(key, v);
-  if (v.size() != 3) m.Fail(key, "must be a list of 3 numbers, got " + std::to_string(v.size()));
+  const std::vector<double> v = m.RequireNumbers(key, 3);
   return {v[0], v[1], v[2]};
 }
 

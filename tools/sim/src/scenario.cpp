@@ -33,8 +33,8 @@ void Check(YamlMap& m, const std::string& key, bool ok, const T& value, const st
 // A [min, max] pair.
 void ReadRange(YamlMap& m, const std::string& key, double& lo, double& hi) {
   std::vector<double> v;
-  if (!m.Read(key, v)) return;
-  if (v.size() != 2 || !(v[0] <= v[1])) m.Fail(key, "must be a list [min, max] with min <= max");
+  if (!m.ReadNumbers(key, 2, v)) return;
+  if (!(v[0] <= v[1])) m.Fail(key, "must be a list [min, max] with min <= max");
   lo = v[0];
   hi = v[1];
 }

@@ -25,6 +25,27 @@ std::uint64_t Mix(std::uint64_t x) {  // splitmix64
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
   return x ^ (x >> 31);
 }
+
+// The random streams and clocks of one recording, from its seed: independent streams per
+// purpose, so that e.g. the foot noise does not change when the torso spec changes.
+struct RecordingDraws {
+  std::mt19937_64 rng_torso, rng_foot;
+  ClockTruth c_torso, c_foot;
+  RecordingDraws(const SimConfig& config, std::uint64_t seed)
+      : rng_torso(Mix(seed ^ 0x7025011ULL)), rng_foot(Mix(seed ^ 0xF007ULL)) {
+    std::mt19937_64 rng_clock(Mix(seed ^ 0xC10C4ULL));
+    c_torso = DrawClock(config.torso_imu.clock, rng_clock);
+    c_foot = DrawClock(config.foot_imu.clock, rng_clock);
+  }
+  /// The truth's clock maps: each sensor's, and the foot -> torso map the sync estimates.
+  void SetClocks(RecordingTruth& truth) const {
+    truth.torso_clock = {c_torso.offset_s, c_torso.drift_ppm};
+    truth.foot_clock = {c_foot.offset_s, c_foot.drift_ppm};
+    // t_torso = (1+dt) tau + ot, tau = (t_foot - of) / (1+df)  =>  t_torso = r t_foot + (ot - r of).
+    const double r = (1 + c_torso.drift_ppm * 1e-6) / (1 + c_foot.drift_ppm * 1e-6);
+    truth.foot_to_torso = {c_torso.offset_s - r * c_foot.offset_s, (r - 1) * 1e6};
+  }
+};
 }  // namespace
 
 bool SimConfig::IsValid(std::string* why) const {
@@ -106,24 +127,19 @@ Recording SimulateSession(const SimConfig& config, const SessionSpec& session,
       },
       tau0, dt, n);
 
-  // Independent random streams per purpose, so that e.g. the foot noise does not change when
-  // the torso spec changes.
-  std::mt19937_64 rng_clock(Mix(session.seed ^ 0xC10C4ULL));
-  std::mt19937_64 rng_torso(Mix(session.seed ^ 0x7025011ULL));
-  std::mt19937_64 rng_foot(Mix(session.seed ^ 0xF007ULL));
-  const ClockTruth c_torso = DrawClock(config.torso_imu.clock, rng_clock);
-  const ClockTruth c_foot = DrawClock(config.foot_imu.clock, rng_clock);
+  RecordingDraws draws(config, session.seed);
 
   Recording rec;
   rec.name = session.name;
   rec.source = "vins_simulate seed " + std::to_string(session.seed);
   rec.hardware_synced = false;
   SessionImuUnits drawn;
-  rec.torso = SimulateImu(config.torso_imu, torso_sig, c_torso, 0.0, T, rng_torso, "torso", nullptr,
+  rec.torso = SimulateImu(config.torso_imu, torso_sig, draws.c_torso, 0.0, T, draws.rng_torso, "torso", nullptr,
                           &drawn.torso);
-  rec.foot = SimulateImu(config.foot_imu, foot_sig, c_foot, 0.0, T, rng_foot, "foot", nullptr, &drawn.foot);
+  rec.foot = SimulateImu(config.foot_imu, foot_sig, draws.c_foot, 0.0, T, draws.rng_foot, "foot", nullptr,
+                         &drawn.foot);
   if (units) *units = drawn;
-  for (const GaitSwitch& sw : traj.gait_switches()) rec.gait_events.push_back({c_torso.ToSensor(sw.tau), sw.gait});
+  for (const GaitSwitch& sw : traj.gait_switches()) rec.gait_events.push_back({draws.c_torso.ToSensor(sw.tau), sw.gait});
 
   RecordingTruth truth;
   const auto k = static_cast<Eigen::Index>(std::floor(T * config.truth_rate_hz)) + 1;
@@ -146,11 +162,7 @@ Recording SimulateSession(const SimConfig& config, const SessionSpec& session,
     truth.foot_contact[i] = traj.FootContact(tau) ? 1 : 0;
     truth.gait[i] = static_cast<int>(traj.GaitAt(tau));
   }
-  truth.torso_clock = {c_torso.offset_s, c_torso.drift_ppm};
-  truth.foot_clock = {c_foot.offset_s, c_foot.drift_ppm};
-  // t_torso = (1+dt) tau + ot, tau = (t_foot - of) / (1+df)  =>  t_torso = r t_foot + (ot - r of).
-  const double r = (1 + c_torso.drift_ppm * 1e-6) / (1 + c_foot.drift_ppm * 1e-6);
-  truth.foot_to_torso = {c_torso.offset_s - r * c_foot.offset_s, (r - 1) * 1e6};
+  draws.SetClocks(truth);
   rec.truth = std::move(truth);
   return rec;
 }
@@ -217,17 +229,13 @@ Recording SimulateImuCalibration(const SimConfig& config, const ImuCalibrationMo
         return p;
       },
       tau0, dt, n);
-  std::mt19937_64 rng_clock(Mix(seed ^ 0xC10C4ULL));
-  std::mt19937_64 rng_torso(Mix(seed ^ 0x7025011ULL));
-  std::mt19937_64 rng_foot(Mix(seed ^ 0xF007ULL));
-  const ClockTruth c_torso = DrawClock(config.torso_imu.clock, rng_clock);
-  const ClockTruth c_foot = DrawClock(config.foot_imu.clock, rng_clock);
+  RecordingDraws draws(config, seed);
   Recording rec;
   rec.name = name;
   rec.source = "vins_simulate imu calibration seed " + std::to_string(seed);
-  rec.torso = SimulateImu(config.torso_imu, sig, c_torso, 0.0, T, rng_torso, "torso", &units.torso);
-  rec.foot = SimulateImu(config.foot_imu, sig, c_foot, 0.0, T, rng_foot, "foot", &units.foot);
-  rec.gait_events.push_back({c_torso.ToSensor(0.0), Gait::kWalk});  // the recording format wants one
+  rec.torso = SimulateImu(config.torso_imu, sig, draws.c_torso, 0.0, T, draws.rng_torso, "torso", &units.torso);
+  rec.foot = SimulateImu(config.foot_imu, sig, draws.c_foot, 0.0, T, draws.rng_foot, "foot", &units.foot);
+  rec.gait_events.push_back({draws.c_torso.ToSensor(0.0), Gait::kWalk});  // the recording format wants one
   RecordingTruth truth;
   const auto k = static_cast<Eigen::Index>(std::floor(T * config.truth_rate_hz)) + 1;
   truth.tau.resize(k);
@@ -242,10 +250,7 @@ Recording SimulateImuCalibration(const SimConfig& config, const ImuCalibrationMo
     truth.q_w_torso.row(i) << qa.w(), qa.x(), qa.y(), qa.z();
   }
   truth.q_w_foot = truth.q_w_torso;
-  truth.torso_clock = {c_torso.offset_s, c_torso.drift_ppm};
-  truth.foot_clock = {c_foot.offset_s, c_foot.drift_ppm};
-  const double r = (1 + c_torso.drift_ppm * 1e-6) / (1 + c_foot.drift_ppm * 1e-6);
-  truth.foot_to_torso = {c_torso.offset_s - r * c_foot.offset_s, (r - 1) * 1e6};
+  draws.SetClocks(truth);
   rec.truth = std::move(truth);
   return rec;
 }

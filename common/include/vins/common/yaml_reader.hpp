@@ -30,6 +30,10 @@ class YamlMap {
   bool Read(const std::string& key, T& value);  ///< false (value untouched) if absent
   template <typename T>
   void Require(const std::string& key, T& value);
+  /// A list of exactly n numbers (a vector, a matrix row by row); another length is an error
+  /// naming the key. ReadNumbers: false (value untouched) if absent.
+  bool ReadNumbers(const std::string& key, std::size_t n, std::vector<double>& value);
+  std::vector<double> RequireNumbers(const std::string& key, std::size_t n);
   /// Nested map; throws if present but not a map. Absent: an empty map.
   YamlMap Child(const std::string& key);
   /// Sequence of nested maps.

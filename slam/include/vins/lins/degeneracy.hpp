@@ -61,9 +61,11 @@ struct DegeneracyResult {
   int constraints = 0;
 };
 
-/// Projector (world frame) onto the translation directions of F F^T whose eigenvalue is below
-/// ratio * lambda_max (at most the two weakest) and, when max_information > 0, below
-/// max_information in absolute terms; zero when there are none.
+/// The translation directions of F F^T (columns of U_F, world frame, weakest first) whose
+/// eigenvalue is below ratio * lambda_max (at most the two weakest) and, when
+/// max_information > 0, below max_information in absolute terms; 3 x 0 when there are none.
+Eigen::Matrix3Xd WeakDirections(const DegeneracyResult& d, double ratio, double max_information = 0.0);
+/// The projector onto them, W W^T (zero when there are none).
 Eigen::Matrix3d WeakDirectionProjector(const DegeneracyResult& d, double ratio,
                                        double max_information = 0.0);
 
