@@ -53,5 +53,24 @@ TEST(YamlMap, MissingFileAndRequiredKey) {
   EXPECT_THROW(m.Require("b", b), InputError);
 }
 
+TEST(YamlMap, NumberListsHaveTheirLength) {
+  YamlMap m = YamlMap::LoadString("p: [1, 2, 3]\nq: [1, 2]\n", "cfg.yaml");
+  std::vector<double> v{9};
+  EXPECT_FALSE(m.ReadNumbers("absent", 3, v));
+  EXPECT_EQ(v, std::vector<double>{9});  // untouched when absent
+  EXPECT_TRUE(m.ReadNumbers("p", 3, v));
+  EXPECT_EQ(v, (std::vector<double>{1, 2, 3}));
+  try {
+    m.RequireNumbers("q", 3);
+    FAIL() << "a 2-list read as 3 numbers";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cfg.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("q"), std::string::npos) << what;
+    EXPECT_NE(what.find("3 numbers, got 2"), std::string::npos) << what;
+  }
+  EXPECT_THROW(m.RequireNumbers("absent", 3), InputError);
+}
+
 }  // namespace
 }  // namespace vins
