@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
     std::ostringstream csv;
     csv << "t,ms,points,edge_features,planar_features,edge_matches,planar_matches,iterations,converged,"
            "updated,keyframe,eig_F0,eig_F1,eig_F2,eig_T0,eig_T1,eig_T2,zhang_min,degenerate,"
-           "degenerate_eq2,degenerate_zhang,dir_x,dir_y,dir_z,degenerate_directions,status,loop_closed,vins_active,vins_rows,vins_trigger\n";
+           "degenerate_eq2,degenerate_zhang,dir_x,dir_y,dir_z,degenerate_directions,status,loop_closed,vins_active,vins_rows,vins_trigger,ba_x,ba_y,ba_z\n";
     int vins_active_scans = 0;
     std::vector<double> ms;
     double part[4] = {0, 0, 0, 0};
@@ -191,7 +191,8 @@ int main(int argc, char** argv) {
           << ',' << d.zhang_trans_min << ',' << int(d.degenerate) << ',' << int(d.degenerate_eq2) << ','
           << int(d.degenerate_zhang) << std::fixed << std::setprecision(4) << ',' << dir.x() << ','
           << dir.y() << ',' << dir.z() << ',' << d.degenerate_directions << ',' << vins::lins::ToString(r.status) << ',' << int(r.loop_closed) << FusionColumns(fusion_mode, r.t, vins_active_scans)
-          << '\n';
+          << std::scientific << std::setprecision(4) << ',' << r.state.ba.x() << ',' << r.state.ba.y() << ','
+          << r.state.ba.z() << '\n';
     }
     if (scans.dropped_nan_points() > 0)
       vins::log::Warn(seq_path + ": /lidar/points: dropped " + std::to_string(scans.dropped_nan_points()) +

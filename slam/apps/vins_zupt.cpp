@@ -307,6 +307,7 @@ int main(int argc, char** argv) {
     if (!foot_calibration.empty()) m["imu_calibration"] = foot_calibration;
     if (!torso_calibration.empty()) m["torso_imu_calibration"] = torso_calibration;
     if (heading == "torso") m["heading_correction_end_deg"] = heading_correction * 180.0 / M_PI;
+    if (cfg.gap_bridge_s > 0) m["gaps"] = {{"bridged", r.gaps_bridged}, {"relevelled", r.gap_relevels}};
     double est_dist = 0;
     for (size_t i = 1; i < r.samples.size(); ++i) est_dist += (r.samples[i].p_w - r.samples[i - 1].p_w).head<2>().norm();
     m["estimate_distance_m"] = est_dist;

@@ -52,6 +52,11 @@ NavigatorConfig ParseNavigatorConfig(YamlMap& root) {
   root.Read("zero_angular_rate", c.zero_angular_rate);
   root.Read("covariance_step", c.covariance_step);
   root.Read("min_stance_samples", c.min_stance_samples);
+  root.Read("gap_bridge_s", c.gap_bridge_s);
+  root.Read("gap_relevel_min_deg", c.gap_relevel_min_deg);
+  root.Read("gap_acc_sigma_mps2", c.gap_acc_sigma_mps2);
+  std::vector<double> axis;
+  if (root.ReadNumbers("gap_heading_axis_b", 3, axis)) c.gap_heading_axis_b = Eigen::Vector3d(axis[0], axis[1], axis[2]);
   root.Read("zupt_lever_arm", c.zupt_lever_arm);
   std::vector<double> lever;
   if (root.ReadNumbers("zupt_lever_arm_b_m", 3, lever)) c.lever_arm_b = Eigen::Vector3d(lever[0], lever[1], lever[2]);

@@ -30,6 +30,10 @@ std::string NavigatorConfig::IsValid() const {
   if (covariance_step < 1) return "covariance_step must be >= 1";
   if (min_stance_samples < 1) return "min_stance_samples must be >= 1";
   if (contact_radius_m < 0) return "zupt_contact_radius_m must be >= 0";
+  if (!(gap_bridge_s >= 0)) return "gap_bridge_s must be >= 0 (0: off)";
+  if (!(gap_relevel_min_deg >= 0)) return "gap_relevel_min_deg must be >= 0";
+  if (!(gap_acc_sigma_mps2 > 0)) return "gap_acc_sigma_mps2 must be > 0";
+  if (!(gap_heading_axis_b.norm() > 0.5)) return "gap_heading_axis_b must be a unit vector";
   if (coning_correction && !gyro_point_samples)
     return "coning_correction needs gyro_samples: point (an interval sample carries no coning information)";
   if (!(noise.sigma_acc_mps2 > 0) || !(noise.sigma_gyro_radps > 0) || !(noise.sigma_zupt_mps > 0) ||
@@ -69,6 +73,61 @@ double CheckSampleRate(const Eigen::VectorXd& t, double rate_hz, double toleranc
   }
   return rate;
 }
+
+namespace {
+
+/// NavigatorConfig::gap_bridge_s, tilt: gravity from the stance run starting at k. True when
+/// the attitude was turned.
+bool Relevel(const ImuStream& foot, const std::vector<std::uint8_t>& stance, Eigen::Index k,
+             const NavigatorConfig& config, Eskf& filter) {
+  // Sum of the specific force in the frame of sample k: the calf pitches through the stance, so
+  // each sample is turned by the gyro's rotation since k (R_k^T R_i).
+  Eigen::Vector3d f_sum = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_k_i = Eigen::Quaterniond::Identity();
+  int m = 0;
+  const double g = filter.gravity().g_mps2;
+  for (Eigen::Index i = k; i < foot.size() && stance[static_cast<size_t>(i)]; ++i) {
+    const Eigen::Vector3d w = foot.gyro.row(i).transpose() - filter.state().bg_b;
+    if (i > k) {
+      const Eigen::Vector3d w_prev = foot.gyro.row(i - 1).transpose() - filter.state().bg_b;
+      q_k_i = (q_k_i * ExpQuat(0.5 * (w_prev + w) * (foot.t[i] - foot.t[i - 1]))).normalized();
+    }
+    // The IMU circles the sphere centre with the calf: its centripetal acceleration w x (w x l).
+    const Eigen::Vector3d f = foot.acc.row(i).transpose() - w.cross(w.cross(config.lever_arm_b));
+    if (std::abs(f.norm() - g) > 0.05 * g) continue;  // touchdown impact, push-off
+    f_sum += q_k_i * f;
+    ++m;
+  }
+  if (m < 5 || f_sum.norm() <= 0) return false;
+  const Eigen::Vector3d up_w = filter.state().q_w_b * f_sum.normalized();  // should be +z
+  const double angle = std::acos(std::clamp(up_w.z(), -1.0, 1.0));
+  if (angle * 180.0 / M_PI <= config.gap_relevel_min_deg) return false;
+  // TRIAD: the measured up onto +z, the lateral axis onto its current heading (the gyro keeps
+  // it through the gap: a pitch error about that axis does not move it).
+  const Eigen::Matrix3d R = filter.state().q_w_b.toRotationMatrix();
+  const Eigen::Vector3d u_b = f_sum.normalized(), a_b = config.gap_heading_axis_b.normalized();
+  Eigen::Vector3d h_w = R * a_b;
+  h_w.z() = 0;
+  if (u_b.cross(a_b).norm() < 0.5 || h_w.norm() < 0.5) return false;  // lateral axis too steep
+  h_w.normalize();
+  Eigen::Matrix3d B, W;
+  B.col(0) = u_b;
+  B.col(1) = u_b.cross(a_b).normalized();
+  B.col(2) = B.col(0).cross(B.col(1));
+  W.col(0) = Eigen::Vector3d::UnitZ();
+  W.col(1) = Eigen::Vector3d::UnitZ().cross(h_w).normalized();
+  W.col(2) = W.col(0).cross(W.col(1));
+  filter.state().q_w_b = Eigen::Quaterniond(W * B.transpose()).normalized();
+  ErrCov P = filter.P();
+  const double s2 = config.alignment.stance_sigma_att_rad * config.alignment.stance_sigma_att_rad;
+  P.block<3, kErrDim>(kTheta, 0).setZero();
+  P.block<kErrDim, 3>(0, kTheta).setZero();
+  P.block<3, 3>(kTheta, kTheta) = Eigen::Vector3d(s2, s2, P(kTheta + 2, kTheta + 2)).asDiagonal();
+  filter.set_P(P);
+  return true;
+}
+
+}  // namespace
 
 ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait,
                             const NavigatorConfig& config, const std::string& where,
@@ -131,6 +190,7 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
   OnsetState last{k_first, foot.t[k_first], filter.state().p_w, YawOf(filter.state().q_w_b)};
   bool have_last = true;
 
+  bool relevel_pending = false;  // a gap was bridged: re-level at the next stance
   const int step = config.covariance_step;
   const double dt_nominal = 1.0 / config.rate_hz;
   for (Eigen::Index k = k0 + 1; k < n; ++k) {
@@ -145,8 +205,36 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
         IntervalRate(foot.gyro.row(k2).transpose(), foot.gyro.row(k - 1).transpose(), w_b,
                      filter.state().bg_b, prev_dt, dt, config.gyro_point_samples, config.coning_correction);
     const bool boundary = step == 1 || (k % step) == 0;
-    if (step == 1) filter.Predict(f_b, w_interval, dt);
-    else filter.PredictStateOnly(f_b, w_interval, dt);
+    const bool gap = config.gap_bridge_s > 0 && foot.t[k] - foot.t[k - 1] > config.gap_bridge_s;
+    const Eigen::Quaterniond q_before = filter.state().q_w_b;
+    const Eigen::Vector3d p_before = filter.state().p_w, v_before = filter.state().v_w;
+    // Over a gap one sample's specific force (a touchdown impact, a push-off) would be held for
+    // the whole interval: the mechanization takes gravity alone instead, and velocity and
+    // position continue at the velocity before the gap (NavigatorConfig::gap_bridge_s).
+    const Eigen::Vector3d f_step =
+        gap ? Eigen::Vector3d(q_before.inverse() * (-filter.gravity().g_w()) + filter.state().ba_b) : f_b;
+    if (step == 1) filter.Predict(f_step, w_interval, dt);
+    else filter.PredictStateOnly(f_step, w_interval, dt);
+    if (gap) {  // NavigatorConfig::gap_bridge_s
+      relevel_pending = true;
+      ++out.gaps_bridged;
+      filter.state().v_w = v_before;
+      filter.state().p_w = p_before + v_before * dt;
+      // The unknown acceleration over the gap, white with sigma_a: Q of a constant-velocity
+      // model, Q_pp = s^2 dt^4/4, Q_pv = s^2 dt^3/2, Q_vv = s^2 dt^2 per axis.
+      const double s2 = config.gap_acc_sigma_mps2 * config.gap_acc_sigma_mps2;
+      ErrCov P = filter.P();
+      const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+      P.block<3, 3>(kP, kP) += s2 * std::pow(dt, 4) / 4.0 * I;
+      P.block<3, 3>(kP, kV) += s2 * std::pow(dt, 3) / 2.0 * I;
+      P.block<3, 3>(kV, kP) += s2 * std::pow(dt, 3) / 2.0 * I;
+      P.block<3, 3>(kV, kV) += s2 * dt * dt * I;
+      filter.set_P(P);
+    }
+    if (relevel_pending && out.detection.stance[static_cast<size_t>(k)]) {
+      relevel_pending = false;
+      if (Relevel(foot, out.detection.stance, k, config, filter)) ++out.gap_relevels;
+    }
     if (boundary) {
       if (step > 1) filter.PropagateAccumulated();
       if (out.detection.stance[static_cast<size_t>(k)]) {

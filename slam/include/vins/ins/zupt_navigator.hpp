@@ -50,6 +50,28 @@ struct NavigatorConfig {
   int covariance_step = 1;           ///< [samples] covariance propagated every N samples;
                                      ///< updates run on those samples (1: every sample)
   int min_stance_samples = 3;        ///< [samples] shorter stance runs do not start a stride
+  /// [s] Foot-sample gaps longer than this are bridged (0: off). A burst of lost samples leaves
+  /// one long interval over a calf that pitches at several rad/s in swing, and no rate model
+  /// over it recovers the rotation (simulated route, seed 17: a 105 ms burst, 44.7 deg of true
+  /// rotation of which the interval's rates see 2-7 deg; the ZUPTs then pull the tilt error back
+  /// through a linearization it breaks, and 7.6 deg of yaw are lost). Over such a gap:
+  ///  * velocity and position: the one sample's specific force (an impact, a push-off) is not
+  ///    held over the gap; the foot keeps its velocity, p <- p + v dt, and the unknown
+  ///    acceleration enters as white noise of gap_acc_sigma_mps2 (constant-velocity model:
+  ///    Q_pp = s^2 dt^4/4, Q_pv = s^2 dt^3/2, Q_vv = s^2 dt^2);
+  ///  * tilt: at the first stance sample after the gap, gravity is measured from the stance
+  ///    run's specific force (each sample turned into that sample's frame by the gyro, less the
+  ///    IMU's centripetal acceleration about the foot-sphere centre w x (w x l_b), samples with
+  ///    | |f| - g | > 5 % skipped). If R f is more than gap_relevel_min_deg from +z, the attitude
+  ///    is set by TRIAD (measured up onto +z; gap_heading_axis_b keeps its heading: a pitch error
+  ///    about that axis does not move it) and the tilt covariance reset to
+  ///    alignment.stance_sigma_att_rad.
+  /// The heading over the gap stays the gyro's: bridging it with the torso's heading change was
+  /// tried and was worse (the torso's yaw sway differs from the foot's by 0.1-0.6 deg per gap).
+  double gap_bridge_s = 0;
+  Eigen::Vector3d gap_heading_axis_b = Eigen::Vector3d::UnitY();  ///< foot axis normal to the leg's swing plane
+  double gap_relevel_min_deg = 5.0;  ///< [deg] smaller tilt errors are left to the ZUPTs
+  double gap_acc_sigma_mps2 = 30.0;  ///< [m/s^2] per axis, the foot's unknown acceleration over a gap
   std::string IsValid() const;
 };
 
@@ -82,6 +104,8 @@ struct ZuptResult {
   double g_used_mps2 = 0;
   double median_rate_hz = 0;
   int zupt_updates = 0;
+  int gaps_bridged = 0;              ///< foot-sample gaps longer than NavigatorConfig::gap_bridge_s
+  int gap_relevels = 0;              ///< stances after a gap where the tilt was re-levelled
 };
 
 struct RunOptions {
