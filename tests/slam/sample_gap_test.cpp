@@ -74,7 +74,9 @@ TEST(SampleGap, TheGapHidesMostOfTheSwingRotation) {
   const double dt = c.with_gap.t[g] - c.with_gap.t[g - 1];
   const double seen = 0.5 * (c.with_gap.gyro.row(g - 1) + c.with_gap.gyro.row(g)).norm() * dt;
   const double truth = Eigen::AngleAxisd(c.foot.q_w_b[a].inverse() * c.foot.q_w_b[b]).angle();
-  EXPECT_GT(truth - seen, 0.35) << "true " << truth << " rad, seen " << seen;  // 0.90 vs ~0.37 rad
+  RecordProperty("true_rotation_rad", std::to_string(truth));
+  RecordProperty("seen_rotation_rad", std::to_string(seen));
+  EXPECT_GT(truth - seen, 0.35) << "true " << truth << " rad, seen " << seen;  // measured 0.92 vs 0.35 rad
 }
 
 TEST(SampleGap, BridgedTheNextStanceRestoresTheTiltAndTheTrack) {
