@@ -35,11 +35,15 @@ gravity_mps2: 0
 zero_angular_rate: false
 covariance_step: 4
 min_stance_samples: 3
+heading_axis_b: [0.0, 1.0, 0.0]  # the foot's heading is its lateral axis's: the calf IMU's x runs along the calf
+                                 # (0.97 vertical in stance, truth), so the ZYX yaw (x heading) is ill-defined
+heading_source: torso    # vins_zupt's default --heading: the BMI088 torso's heading changes between stances. Route,
+                         # calibrated, 21 seeds: mean end error 0.319 % (all <= 1 %) against 0.509 % (19) with the
+                         # foot's own heading (README "VINS")
 gap_bridge_s: 0.0125     # [s] foot-sample gaps longer than 2.5 samples: keep the velocity over the gap, re-level the tilt
                          # from gravity at the next stance (zupt_navigator.hpp). The simulated ICM-20948 loses bursts of
                          # up to 20 samples (sim clock drop_burst_prob); one in swing hides up to 45 deg of calf rotation.
                          # Route, calibrated, 21 seeds (default, 1-20): mean end error 0.715 -> 0.523 %, <= 1 % on 15 -> 19
-gap_heading_axis_b: [0.0, 1.0, 0.0]  # the calf's lateral axis (stays level through the swing): its heading is kept
 gap_relevel_min_deg: 5.0
 gap_acc_sigma_mps2: 30.0 # [m/s^2] per axis: the simulated calf foot in swing, 55 m/s^2 RMS (truth, default seed; 10 and 20 give the same route errors)
 zupt_lever_arm: true

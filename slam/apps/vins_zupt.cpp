@@ -209,9 +209,10 @@ int main(int argc, char** argv) {
     app.add_option("--contact-threshold", contact_threshold, "contact where the contact column exceeds this");
     app.add_flag("--detect-only", detect_only, "only detect stance (no alignment or navigation): --out gets CSV t,statistic,threshold,stance");
     app.add_option("--gait", gait_name, "gait label for the whole input (walk, run, uphill, downhill)");
-    std::string heading = "foot";
+    std::string heading;
     app.add_option("--heading", heading, "heading source: foot (the filter's own yaw) or torso (the recording's "
-                   "torso IMU supplies the heading changes between stances; .h5 input; README \"VINS\")")
+                   "torso IMU supplies the heading changes between stances; .h5 input; README \"VINS\"); "
+                   "default: the config's heading_source")
         ->check(CLI::IsMember({"foot", "torso"}));
     bool virtual_imu = false;
     std::string models_dir;
@@ -228,6 +229,9 @@ int main(int argc, char** argv) {
     const vins::ins::NavigatorConfig cfg = vins::ins::ParseNavigatorConfig(root);
     const CsvInputConfig csv_cfg = ParseCsvInput(root);
     root.Finish();
+    const bool heading_from_config = heading.empty();
+    if (heading_from_config) heading = cfg.heading_source;
+    if (heading != "foot" && heading != "torso") throw vins::InputError("--heading", heading, "must be foot or torso");
 
     const bool is_h5 = input.size() > 3 && (input.substr(input.size() - 3) == ".h5" ||
                                             input.substr(input.size() - 5) == ".hdf5");
@@ -279,14 +283,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (heading == "torso" && in.torso.empty())
-      throw vins::InputError("--heading", heading, "needs a recording .h5 with a torso IMU as --input");
+      throw vins::InputError(heading_from_config ? config_path + ": heading_source" : std::string("--heading"), heading,
+                             "needs a recording .h5 with a torso IMU as --input" +
+                                 std::string(heading_from_config ? " (or --heading foot)" : ""));
     vins::ins::ZuptResult r = vins::ins::RunZuptNavigator(in.foot, in.gait, cfg, input);
     double heading_correction = 0;
     if (heading == "torso") {
       // Foot and torso clocks are taken as one here (tens of ms apart in a recording): the
       // error this makes at a turn is removed at the next stances (torso_heading.hpp).
       const vins::ins::YawTrack yaw = vins::ins::TorsoYawTrack(in.torso, cfg.alignment, in.torso.nominal_rate_hz > 0 ? in.torso.nominal_rate_hz : cfg.rate_hz, input);
-      heading_correction = vins::ins::ApplyHeadingTrack(r, yaw);
+      heading_correction = vins::ins::ApplyHeadingTrack(r, yaw, cfg.heading_axis_b);
     }
     WriteTum(out, r);
 

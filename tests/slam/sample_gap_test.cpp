@@ -55,6 +55,7 @@ NavigatorConfig Config(double rate_hz, double gap_bridge_s) {
   c.gyro_point_samples = true;
   c.coning_correction = true;
   c.gap_bridge_s = gap_bridge_s;
+  c.heading_axis_b = Eigen::Vector3d::UnitY();  // the synthetic foot pitches about y
   return c;
 }
 
@@ -131,8 +132,8 @@ TEST(SampleGap, ConfigChecks) {
   c.gap_acc_sigma_mps2 = 0;
   EXPECT_NE(c.IsValid().find("gap_acc_sigma_mps2"), std::string::npos);
   c = testing::PerfectFootConfig(200);
-  c.gap_heading_axis_b = Eigen::Vector3d::Zero();
-  EXPECT_NE(c.IsValid().find("gap_heading_axis_b"), std::string::npos);
+  c.heading_axis_b = Eigen::Vector3d(0, 2, 0);
+  EXPECT_NE(c.IsValid().find("heading_axis_b"), std::string::npos);
 }
 
 }  // namespace

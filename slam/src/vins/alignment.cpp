@@ -13,6 +13,7 @@ std::string AlignmentConfig::IsValid() const {
   if (!(window_s > 0)) return "alignment.window_s must be > 0";
   if (!(search_s >= window_s)) return "alignment.search_s must be >= window_s";
   if (!(max_gyro_radps > 0) || !(max_acc_std_mps2 > 0)) return "alignment limits must be > 0";
+  if (!(still_change_sigmas >= 0)) return "alignment.still_change_sigmas must be >= 0 (0: off)";
   if (mode != "still" && mode != "stance") return "alignment.mode '" + mode + "' must be still or stance";
   if (!(stance_sigma_att_rad > 0)) return "alignment.stance_sigma_att_rad must be > 0";
   return {};
@@ -72,22 +73,52 @@ AlignmentResult AlignFromStill(const ImuStream& imu, const AlignmentConfig& conf
         << " m/s^2, not gravity (9.8): wrong unit or scale";
       throw InputError(where, "acc", m.str());
     }
-    // Extend the still period window by window (same limits) for the gyro bias estimate.
+    // Extend the still period window by window for the gyro bias estimate
+    // (AlignmentConfig::still_change_sigmas).
     r.still_end = r.end;
+    Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero(), sum2 = sum;
+    const auto sample = [&](Eigen::Index i) {
+      Eigen::Matrix<double, 6, 1> x;
+      x << imu.gyro.row(i).transpose(), imu.acc.row(i).transpose();
+      return x;
+    };
+    for (Eigen::Index i = r.begin; i < r.end; ++i) {
+      sum += sample(i);
+      sum2 += sample(i).cwiseAbs2();
+    }
+    bool extended = false;
     while (r.still_end + W <= n) {
       double wn = 0, fn = 0, fn2 = 0;
+      Eigen::Matrix<double, 6, 1> win = Eigen::Matrix<double, 6, 1>::Zero(), win2 = win;
       for (Eigen::Index i = r.still_end; i < r.still_end + W; ++i) {
         const double a = imu.acc.row(i).norm();
         wn += imu.gyro.row(i).norm();
         fn += a;
         fn2 += a * a;
+        win += sample(i);
+        win2 += sample(i).cwiseAbs2();
       }
       const double m_f = fn / W;
-      if (wn / W > config.max_gyro_radps ||
-          std::sqrt(std::max(0.0, fn2 / W - m_f * m_f)) > config.max_acc_std_mps2)
-        break;
+      bool still = wn / W <= config.max_gyro_radps &&
+                   std::sqrt(std::max(0.0, fn2 / W - m_f * m_f)) <= config.max_acc_std_mps2;
+      if (still && config.still_change_sigmas > 0) {
+        const double N = static_cast<double>(r.still_end - r.begin);
+        const Eigen::Matrix<double, 6, 1> mean = sum / N;
+        // Floors far below MEMS noise keep a quantized, nearly constant axis from failing on one LSB.
+        Eigen::Matrix<double, 6, 1> floor2;
+        floor2 << Eigen::Vector3d::Constant(1e-8), Eigen::Vector3d::Constant(1e-6);
+        const Eigen::Matrix<double, 6, 1> var = (sum2 / N - mean.cwiseAbs2()).cwiseMax(floor2);
+        const double se = std::sqrt(1.0 / W + 1.0 / N);
+        for (int j = 0; j < 6 && still; ++j)
+          still = std::abs(win[j] / W - mean[j]) <= config.still_change_sigmas * std::sqrt(var[j]) * se;
+      }
+      if (!still) break;
+      sum += win;
+      sum2 += win2;
       r.still_end += W;
+      extended = true;
     }
+    if (extended && config.still_change_sigmas > 0) r.still_end -= W;
     r.mean_omega_b = imu.gyro.middleRows(r.begin, r.still_end - r.begin).colwise().mean().transpose();
     r.q_w_b = RollPitchFromGravity(r.mean_f_b);
     r.z_axis_up = r.mean_f_b.z() > 0;

@@ -41,7 +41,7 @@ YawTrack TorsoYawTrack(const ImuStream& torso, const AlignmentConfig& alignment,
   return track;
 }
 
-double ApplyHeadingTrack(ZuptResult& r, const YawTrack& track) {
+double ApplyHeadingTrack(ZuptResult& r, const YawTrack& track, const Eigen::Vector3d& heading_axis_b) {
   const auto n = static_cast<Eigen::Index>(r.samples.size());
   if (n == 0 || r.strides.empty()) return 0.0;
   // Anchors: stance onsets (stride ends, and the first stride's start).
@@ -50,11 +50,11 @@ double ApplyHeadingTrack(ZuptResult& r, const YawTrack& track) {
   std::vector<double> c(k_anchor.size(), 0.0);
   const auto& s0 = r.samples[static_cast<size_t>(k_anchor[0])];
   const double psiT0 = track.At(s0.t);
-  const double psiF0 = YawOf(s0.q_w_b);
+  const double psiF0 = HeadingOf(s0.q_w_b, heading_axis_b);
   double psiF = psiF0, psiF_prev = psiF0;
   for (size_t a = 1; a < k_anchor.size(); ++a) {
     const auto& s = r.samples[static_cast<size_t>(k_anchor[a])];
-    const double y = YawOf(s.q_w_b);
+    const double y = HeadingOf(s.q_w_b, heading_axis_b);
     psiF += std::remainder(y - psiF_prev, 2.0 * M_PI);
     psiF_prev = y;
     c[a] = (track.At(s.t) - psiT0) - (psiF - psiF0);
@@ -81,7 +81,8 @@ double ApplyHeadingTrack(ZuptResult& r, const YawTrack& track) {
     const auto& b = r.samples[static_cast<size_t>(st.begin)];
     const auto& e = r.samples[static_cast<size_t>(st.end)];
     st.displacement_w = e.p_w - b.p_w;
-    st.heading_change_rad = std::remainder(YawOf(e.q_w_b) - YawOf(b.q_w_b), 2.0 * M_PI);
+    st.heading_change_rad =
+        std::remainder(HeadingOf(e.q_w_b, heading_axis_b) - HeadingOf(b.q_w_b, heading_axis_b), 2.0 * M_PI);
   }
   return c.back();
 }

@@ -56,7 +56,8 @@ NavigatorConfig ParseNavigatorConfig(YamlMap& root) {
   root.Read("gap_relevel_min_deg", c.gap_relevel_min_deg);
   root.Read("gap_acc_sigma_mps2", c.gap_acc_sigma_mps2);
   std::vector<double> axis;
-  if (root.ReadNumbers("gap_heading_axis_b", 3, axis)) c.gap_heading_axis_b = Eigen::Vector3d(axis[0], axis[1], axis[2]);
+  root.Read("heading_source", c.heading_source);
+  if (root.ReadNumbers("heading_axis_b", 3, axis)) c.heading_axis_b = Eigen::Vector3d(axis[0], axis[1], axis[2]);
   root.Read("zupt_lever_arm", c.zupt_lever_arm);
   std::vector<double> lever;
   if (root.ReadNumbers("zupt_lever_arm_b_m", 3, lever)) c.lever_arm_b = Eigen::Vector3d(lever[0], lever[1], lever[2]);
@@ -68,6 +69,7 @@ NavigatorConfig ParseNavigatorConfig(YamlMap& root) {
     a.Read("max_gyro_radps", c.alignment.max_gyro_radps);
     a.Read("max_acc_std_mps2", c.alignment.max_acc_std_mps2);
     a.Read("gyro_bias_from_still", c.alignment.gyro_bias_from_still);
+    a.Read("still_change_sigmas", c.alignment.still_change_sigmas);
     a.Read("mode", c.alignment.mode);
     a.Read("stance_sigma_att_rad", c.alignment.stance_sigma_att_rad);
     a.Finish();

@@ -33,7 +33,9 @@ std::string NavigatorConfig::IsValid() const {
   if (!(gap_bridge_s >= 0)) return "gap_bridge_s must be >= 0 (0: off)";
   if (!(gap_relevel_min_deg >= 0)) return "gap_relevel_min_deg must be >= 0";
   if (!(gap_acc_sigma_mps2 > 0)) return "gap_acc_sigma_mps2 must be > 0";
-  if (!(gap_heading_axis_b.norm() > 0.5)) return "gap_heading_axis_b must be a unit vector";
+  if (!(std::abs(heading_axis_b.norm() - 1.0) < 1e-6)) return "heading_axis_b must be a unit vector";
+  if (heading_source != "foot" && heading_source != "torso")
+    return "heading_source '" + heading_source + "' must be foot or torso";
   if (coning_correction && !gyro_point_samples)
     return "coning_correction needs gyro_samples: point (an interval sample carries no coning information)";
   if (!(noise.sigma_acc_mps2 > 0) || !(noise.sigma_gyro_radps > 0) || !(noise.sigma_zupt_mps > 0) ||
@@ -105,7 +107,7 @@ bool Relevel(const ImuStream& foot, const std::vector<std::uint8_t>& stance, Eig
   // TRIAD: the measured up onto +z, the lateral axis onto its current heading (the gyro keeps
   // it through the gap: a pitch error about that axis does not move it).
   const Eigen::Matrix3d R = filter.state().q_w_b.toRotationMatrix();
-  const Eigen::Vector3d u_b = f_sum.normalized(), a_b = config.gap_heading_axis_b.normalized();
+  const Eigen::Vector3d u_b = f_sum.normalized(), a_b = config.heading_axis_b;
   Eigen::Vector3d h_w = R * a_b;
   h_w.z() = 0;
   if (u_b.cross(a_b).norm() < 0.5 || h_w.norm() < 0.5) return false;  // lateral axis too steep
@@ -187,7 +189,7 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
   // The still start is the first stance. A stance start is too: the foot has not moved since
   // the stance's onset, where its first stride therefore begins.
   const Eigen::Index k_first = from_stance ? out.alignment.begin : k0;
-  OnsetState last{k_first, foot.t[k_first], filter.state().p_w, YawOf(filter.state().q_w_b)};
+  OnsetState last{k_first, foot.t[k_first], filter.state().p_w, HeadingOf(filter.state().q_w_b, config.heading_axis_b)};
   bool have_last = true;
 
   bool relevel_pending = false;  // a gap was bridged: re-level at the next stance
@@ -248,7 +250,7 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
     // Strides: at each stance onset (state after this sample's update).
     if (next_onset < onsets.size() && onsets[next_onset] == k) {
       ++next_onset;
-      OnsetState cur{k, foot.t[k], filter.state().p_w, YawOf(filter.state().q_w_b)};
+      OnsetState cur{k, foot.t[k], filter.state().p_w, HeadingOf(filter.state().q_w_b, config.heading_axis_b)};
       if (have_last) {
         StrideResult s;
         s.begin = last.k;

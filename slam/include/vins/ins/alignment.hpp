@@ -21,6 +21,14 @@ struct AlignmentConfig {
   double max_gyro_radps = 0.05;   ///< [rad/s] mean |omega| in a still window
   double max_acc_std_mps2 = 0.1;  ///< [m/s^2] std of |f| in a still window
   bool gyro_bias_from_still = false;  ///< initialize b_g with the mean gyro of the whole still period
+  /// The still period is extended window by window while a window passes the limits above and
+  /// its mean gyro and specific force, per axis, stay within still_change_sigmas standard errors
+  /// of the still period's so far (k sigma sqrt(1/W + 1/N), sigma the per-axis sample std of the
+  /// still so far); the last window before the first that fails is dropped too (motion starts
+  /// gradually). 0: the limits alone. Why: a walk's first second turns a torso at ~0.01 rad/s,
+  /// under any absolute limit a turn-on bias allows (simulated route, default seed: the BMI088's
+  /// still ran 1 s into the walk and its z bias came out 1.8e-3 rad/s off, 6 deg/min of yaw).
+  double still_change_sigmas = 4.0;
   /// `still`: align on a still period (above). `stance`: align on the first detected stance of
   /// at least window_s (a stream that starts mid-walk, e.g. the virtual foot switched on when
   /// LiDAR degenerates): roll/pitch from the stance's mean specific force, gravity magnitude

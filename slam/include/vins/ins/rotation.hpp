@@ -49,10 +49,19 @@ inline Eigen::Matrix3d RightJacobian(const Eigen::Vector3d& phi) {
          (a - std::sin(a)) / (a2 * a) * K * K;
 }
 
-/// Yaw (heading about world z) of a body->world rotation, ZYX convention [rad].
+/// Yaw (heading about world z) of a body->world rotation, ZYX convention [rad]: the heading of
+/// the body x axis.
 inline double YawOf(const Eigen::Quaterniond& q_w_b) {
   const Eigen::Matrix3d R = q_w_b.toRotationMatrix();
   return std::atan2(R(1, 0), R(0, 0));
+}
+
+/// Heading of the body axis `axis_b` in the world, atan2(v_y, v_x) with v = R axis_b [rad].
+/// Well defined while that axis stays away from vertical: for a calf-mounted IMU whose x axis
+/// runs along the calf, the lateral axis (YawOf, the x heading, flips as the calf passes upright).
+inline double HeadingOf(const Eigen::Quaterniond& q_w_b, const Eigen::Vector3d& axis_b) {
+  const Eigen::Vector3d v = q_w_b * axis_b;
+  return std::atan2(v.y(), v.x());
 }
 
 }  // namespace vins::ins

@@ -41,7 +41,9 @@ YawTrack TorsoYawTrack(const ImuStream& torso, const AlignmentConfig& alignment,
 
 /// Replaces the filter's heading changes by the track's between stance onsets (header), in
 /// place: samples' p_w and q_w_b, strides' displacement and heading change. Needs stored
-/// samples (RunOptions::store_samples). Returns the correction at the last anchor [rad].
-double ApplyHeadingTrack(ZuptResult& result, const YawTrack& track);
+/// samples (RunOptions::store_samples). The foot's heading is that of `heading_axis_b`
+/// (NavigatorConfig::heading_axis_b). Returns the correction at the last anchor [rad].
+double ApplyHeadingTrack(ZuptResult& result, const YawTrack& track,
+                         const Eigen::Vector3d& heading_axis_b = Eigen::Vector3d::UnitX());
 
 }  // namespace vins::ins

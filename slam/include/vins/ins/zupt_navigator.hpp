@@ -50,6 +50,15 @@ struct NavigatorConfig {
   int covariance_step = 1;           ///< [samples] covariance propagated every N samples;
                                      ///< updates run on those samples (1: every sample)
   int min_stance_samples = 3;        ///< [samples] shorter stance runs do not start a stride
+  /// The foot's heading is that of this body axis (rotation.hpp HeadingOf): strides' heading
+  /// change, the torso heading aid (torso_heading.hpp), the gap re-levelling. +x (the ZYX yaw)
+  /// suits a shoe IMU with x forward; a calf IMU needs the axis that stays level, its lateral
+  /// axis (the simulated Go1 calf: +y; its x runs along the calf, 0.97 vertical in stance).
+  Eigen::Vector3d heading_axis_b = Eigen::Vector3d::UnitX();
+  /// Where a recording's heading comes from by default (vins_zupt --heading): `foot`, the
+  /// filter's own yaw, or `torso`, the heading changes of the recording's torso IMU between
+  /// stances (torso_heading.hpp). Not used by the navigator itself.
+  std::string heading_source = "foot";
   /// [s] Foot-sample gaps longer than this are bridged (0: off). A burst of lost samples leaves
   /// one long interval over a calf that pitches at several rad/s in swing, and no rate model
   /// over it recovers the rotation (simulated route, seed 17: a 105 ms burst, 44.7 deg of true
@@ -63,13 +72,12 @@ struct NavigatorConfig {
   ///    run's specific force (each sample turned into that sample's frame by the gyro, less the
   ///    IMU's centripetal acceleration about the foot-sphere centre w x (w x l_b), samples with
   ///    | |f| - g | > 5 % skipped). If R f is more than gap_relevel_min_deg from +z, the attitude
-  ///    is set by TRIAD (measured up onto +z; gap_heading_axis_b keeps its heading: a pitch error
+  ///    is set by TRIAD (measured up onto +z; heading_axis_b keeps its heading: a pitch error
   ///    about that axis does not move it) and the tilt covariance reset to
   ///    alignment.stance_sigma_att_rad.
   /// The heading over the gap stays the gyro's: bridging it with the torso's heading change was
   /// tried and was worse (the torso's yaw sway differs from the foot's by 0.1-0.6 deg per gap).
   double gap_bridge_s = 0;
-  Eigen::Vector3d gap_heading_axis_b = Eigen::Vector3d::UnitY();  ///< foot axis normal to the leg's swing plane
   double gap_relevel_min_deg = 5.0;  ///< [deg] smaller tilt errors are left to the ZUPTs
   double gap_acc_sigma_mps2 = 30.0;  ///< [m/s^2] per axis, the foot's unknown acceleration over a gap
   std::string IsValid() const;
