@@ -3,11 +3,14 @@
 // and the full navigator (alignment, SHOE + adaptive threshold, ESKF + ZUPT, strides) with
 // the filter at 9 states (biases off, PyShoe) and 15 states, covariance every sample or
 // every N samples. Writes JSON.
-//   vins_bench_ins --samples 4000000 --out bench.json
+//   vins_bench_ins --samples 4000000 [--keep-memory] --out bench.json
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -52,7 +55,16 @@ int main(int argc, char** argv) {
     app.add_option("--samples", samples, "IMU samples per run");
     app.add_option("--repeats", repeats, "runs per case (best is reported)");
     app.add_option("--out", out, "JSON output");
+    bool keep_memory = false;
+    app.add_flag("--keep-memory", keep_memory,
+                 "let glibc keep freed memory (no mmap/trim of large blocks), as a long-running process reuses "
+                 "its heap: the repeats then measure the filter, not the kernel's first-touch page faults of "
+                 "fresh 32 MB arrays (on a VM these halve the rate)");
     VINS_PARSE_CLI(app, argc, argv);
+    if (keep_memory) {
+      mallopt(M_MMAP_THRESHOLD, 1 << 30);
+      mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+    }
 
     vins::ins::SyntheticFootConfig sc;
     sc.strides = static_cast<int>(samples / (sc.period_s * sc.rate_hz)) + 1;
@@ -118,7 +130,8 @@ int main(int argc, char** argv) {
     bench("navigator 15-state, cov every 4 samples", true, 4, false);
     bench("navigator 15-state, cov every 4, stored", true, 4, true);
     if (!out.empty()) {
-      nlohmann::json j = {{"samples", n}, {"rate_hz", sc.rate_hz}, {"threads", 1}, {"cases", cases}};
+      nlohmann::json j = {{"samples", n}, {"rate_hz", sc.rate_hz}, {"threads", 1}, {"keep_memory", keep_memory},
+                          {"cases", cases}};
       vins::WriteTextFileAtomic(out, j.dump(1) + "\n");
     }
     return 0;
