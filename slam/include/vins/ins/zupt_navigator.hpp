@@ -53,7 +53,7 @@ struct NavigatorConfig {
   /// The foot's heading is that of this body axis (rotation.hpp HeadingOf): strides' heading
   /// change, the torso heading aid (torso_heading.hpp), the gap re-levelling. +x (the ZYX yaw)
   /// suits a shoe IMU with x forward; a calf IMU needs the axis that stays level, its lateral
-  /// axis (the simulated Go1 calf: +y; its x runs along the calf, 0.97 vertical in stance).
+  /// axis (the simulated Go1 calf: +y; its x runs along the calf, 0.53-0.96 vertical in stance).
   Eigen::Vector3d heading_axis_b = Eigen::Vector3d::UnitX();
   /// Where a recording's heading comes from by default (vins_zupt --heading): `foot`, the
   /// filter's own yaw, or `torso`, the heading changes of the recording's torso IMU between
@@ -62,8 +62,9 @@ struct NavigatorConfig {
   /// [s] Foot-sample gaps longer than this are bridged (0: off). A burst of lost samples leaves
   /// one long interval over a calf that pitches at several rad/s in swing, and no rate model
   /// over it recovers the rotation (simulated route, seed 17: a 105 ms burst, 44.7 deg of true
-  /// rotation of which the interval's rates see 2-7 deg; the ZUPTs then pull the tilt error back
-  /// through a linearization it breaks, and 7.6 deg of yaw are lost). Over such a gap:
+  /// rotation of which the trapezoid of its end samples sees 1.7 deg; the ZUPTs then pull the
+  /// tilt error back through a linearization it breaks, and 7.6 deg of yaw are lost). Over
+  /// such a gap:
   ///  * velocity and position: the one sample's specific force (an impact, a push-off) is not
   ///    held over the gap; the foot keeps its velocity, p <- p + v dt, and the unknown
   ///    acceleration enters as white noise of gap_acc_sigma_mps2 (constant-velocity model:
@@ -76,7 +77,8 @@ struct NavigatorConfig {
   ///    about that axis does not move it) and the tilt covariance reset to
   ///    alignment.stance_sigma_att_rad.
   /// The heading over the gap stays the gyro's: bridging it with the torso's heading change was
-  /// tried and was worse (the torso's yaw sway differs from the foot's by 0.1-0.6 deg per gap).
+  /// tried and was worse (route, 21 seeds: mean 0.543 % against 0.523 %; the torso's yaw sway
+  /// differs from the foot's by 0.1-0.6 deg per gap).
   double gap_bridge_s = 0;
   double gap_relevel_min_deg = 5.0;  ///< [deg] smaller tilt errors are left to the ZUPTs
   double gap_acc_sigma_mps2 = 30.0;  ///< [m/s^2] per axis, the foot's unknown acceleration over a gap
