@@ -6,14 +6,16 @@ What is asserted, and why:
     yaw error against the truth (so a pure heading drift drops out) -- is at most 0.5 % of the
     distance. This is the part the filter and the detector are responsible for (stride length,
     missed or false stances, lever-arm ZUPT, tilt); route seeds 1-6 and the default give 0.2-0.6 %.
-  * the end error as the issue measures it stays at most 1.5 % on this seed (a regression guard).
-The issue's own 1 % on the raw end error is printed, not asserted: it is dominated by a heading
-drift of -35..+41 deg over the 13 min route that the ICM-20948's datasheet gyro scale-factor and
-cross-axis errors (drawn per seed by the simulator) leave through the foot's 1-2 rad strides; a
-ZUPT filter with a perfect tilt gets the same drift (configs/vins_sim_go1.yaml, header), so the raw
-end error passes or fails 1 % by the draw of the seed. With the foot IMU calibrated
-(vins_calibrate_imu on the route's calibration recording) the heading-free error must stay within
-0.5 % too. Skips when vins_simulate is not built."""
+  * the end error as the issue measures it is at most 1 % (the issue's target), with the
+    shipped config's torso heading (heading_source: torso; measured on this seed 0.51 %
+    uncalibrated, 0.18 % calibrated; route seeds default and 1-20, calibrated: 0.09-0.85 %).
+The foot's own heading is not asserted: it drifts with the ICM-20948's datasheet gyro
+scale-factor, cross-axis and bias errors (drawn per seed by the simulator) through the calf's
+1-2 rad strides, so its raw end error passes or fails 1 % by the draw of the seed (calibrated:
+19 of 21 seeds). With the foot IMU calibrated (vins_calibrate_imu on the route's calibration
+recording) the heading-free error must stay within 0.5 % too, and the end error within 1 %.
+The metrics say which heading was used and how many foot-sample gaps were bridged.
+Skips when vins_simulate is not built."""
 import json
 import math
 import os
@@ -82,7 +84,9 @@ def main():
               % (j["distance_m"], j["end_error_m"], j["end_error_pct"], drift_deg, free_m, free_pct))
         assert j["distance_m"] > 350, j["distance_m"]
         assert free_pct <= 0.5, free_pct
-        assert j["end_error_pct"] <= 1.5, j["end_error_pct"]
+        assert j["end_error_pct"] <= 1.0, j["end_error_pct"]
+        assert j["heading"] == "torso", j["heading"]
+        assert j["gaps"]["bridged"] > 0, j["gaps"]  # the simulated foot clock drops bursts
         # The foot IMU unit's calibration recording, calibrated and applied: the filter's own
         # part stays as good (what it removes is heading, which this seed's bias drift masks).
         cal_bin = os.path.join(BUILD, "bin", "vins_calibrate_imu")
@@ -105,6 +109,7 @@ def main():
         print("calibrated: end error %.2f %%, heading drift %.1f deg, heading-free %.2f %%"
               % (jc["end_error_pct"], drift_c, 100.0 * free_c / jc["distance_m"]))
         assert 100.0 * free_c / jc["distance_m"] <= 0.5
+        assert jc["end_error_pct"] <= 1.0, jc["end_error_pct"]
         # The virtual foot is not a sensor that can be calibrated: a clear error, exit 2.
         r = subprocess.run([zupt, "--input", h5, "--config", os.path.join(SRC, "configs/vins_sim_go1.yaml"),
                             "--virtual-imu", "--models", tmp, "--imu-calibration", cal, "--out", tum_c],
