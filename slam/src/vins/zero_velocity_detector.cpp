@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <utility>
 
 #include "vins/common/errors.hpp"
 
@@ -106,26 +107,21 @@ Eigen::VectorXd MeanRateStatistic(const ImuStream& imu, const DetectorParams& p)
 Eigen::VectorXd SlidingMin(const Eigen::VectorXd& x, int window, bool causal) {
   const Eigen::Index n = x.size();
   const Eigen::Index L = std::max(1, window);
-  // Monotonic deque of indices (ring buffer in a vector): causal min over [j-L+1, j].
-  std::vector<Eigen::Index> dq(static_cast<size_t>(n) + 1);
-  size_t head = 0, tail = 0;
-  Eigen::VectorXd cmin(n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    while (tail > head && x[dq[tail - 1]] >= x[j]) --tail;
-    dq[tail++] = j;
-    if (dq[head] <= j - L) ++head;
-    cmin[j] = x[dq[head]];
-  }
-  if (causal) return cmin;
-  // Centered: min over [k-L/2, k+L/2] = causal min ending at k+L/2 (truncated at the ends).
-  // Near the end the window [k+L/2-L+1, n-1] is truncated: suffix minima.
-  Eigen::VectorXd suffix(n);
-  for (Eigen::Index i = n - 1; i >= 0; --i) suffix[i] = i == n - 1 ? x[i] : std::min(x[i], suffix[i + 1]);
+  // out[k] = min of x over [j - L + 1, j] clipped to [0, n), j = k + shift: causal (shift 0) or
+  // centred (shift L/2, the window truncated at both ends). A monotonic deque of indices in a
+  // ring of L + 1 (at most L live): one pass, no array of n besides the output.
+  const Eigen::Index shift = causal ? 0 : L / 2;
+  const size_t cap = static_cast<size_t>(L) + 1;
+  std::vector<Eigen::Index> ring(cap);
+  size_t head = 0, tail = 0;  // live entries ring[head % cap .. (tail - 1) % cap]
   Eigen::VectorXd out(n);
-  const Eigen::Index half = L / 2;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const Eigen::Index j = k + half;
-    out[k] = j < n ? cmin[j] : suffix[std::max<Eigen::Index>(0, j - L + 1)];
+  for (Eigen::Index j = 0; j < n + shift; ++j) {
+    if (j < n) {
+      while (tail > head && x[ring[(tail - 1) % cap]] >= x[j]) --tail;
+      ring[tail++ % cap] = j;
+    }
+    while (ring[head % cap] <= j - L) ++head;
+    if (j >= shift) out[j - shift] = x[ring[head % cap]];
   }
   return out;
 }
@@ -146,30 +142,37 @@ StanceDetection DetectStance(const ImuStream& imu, const std::vector<Gait>& gait
                                           "' has no zero-velocity detector thresholds in the config "
                                           "(zupt.gaits)");
   StanceDetection out;
-  out.statistic.resize(n);
-  out.threshold.resize(n);
   out.stance.assign(static_cast<size_t>(n), 0);
+  const bool one_gait = present.size() == 1;  // the arrays are moved, not copied sample by sample
+  if (!one_gait) {
+    out.statistic.resize(n);
+    out.threshold.resize(n);
+  }
   // Statistic and threshold of each present gait, then pick per sample.
   for (Gait g : present) {
     const DetectorParams& p = config.per_gait.at(g);
-    const Eigen::VectorXd T =
-        p.kind == DetectorKind::kShoe ? ShoeStatistic(imu, p) : MeanRateStatistic(imu, p);
+    Eigen::VectorXd T = p.kind == DetectorKind::kShoe ? ShoeStatistic(imu, p) : MeanRateStatistic(imu, p);
     Eigen::VectorXd gamma;
     if (p.mode == ThresholdMode::kFixed) {
       gamma = Eigen::VectorXd::Constant(n, p.threshold);
     } else {
       const int L = std::max(1, static_cast<int>(std::lround(p.adaptive_window_s * rate_hz)));
       const double scale = std::pow(10.0, p.adaptive_margin_log10);
-      gamma = (SlidingMin(T, L, p.adaptive_causal) * scale)
-                  .cwiseMax(p.min_threshold)
-                  .cwiseMin(p.max_threshold);
+      gamma = SlidingMin(T, L, p.adaptive_causal);
+      gamma = (gamma * scale).cwiseMax(p.min_threshold).cwiseMin(p.max_threshold);  // in place
     }
     for (Eigen::Index k = 0; k < n; ++k) {
       const Gait gk = gait.empty() ? config.default_gait : gait[static_cast<size_t>(k)];
       if (gk != g) continue;
-      out.statistic[k] = T[k];
-      out.threshold[k] = gamma[k];
+      if (!one_gait) {
+        out.statistic[k] = T[k];
+        out.threshold[k] = gamma[k];
+      }
       out.stance[static_cast<size_t>(k)] = T[k] < gamma[k] ? 1 : 0;
+    }
+    if (one_gait) {
+      out.statistic = std::move(T);
+      out.threshold = std::move(gamma);
     }
   }
   // Drop stance runs shorter than the minimum of the gait they start in.
