@@ -8,6 +8,7 @@ fields x y z float32/float64, as vins::eval::WritePcd writes it), recording HDF5
 """
 import csv
 import json
+import math
 import os
 
 import numpy as np
@@ -146,6 +147,49 @@ def error_over_distance(est, truth):
         return None, None
     travelled = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(g, axis=0), axis=1))])
     return travelled, np.linalg.norm(e[:, :2] - g[:, :2], axis=1)
+
+
+def route_truth(h5_path, sensor):
+    """The recording's true foot (sensor "foot") or torso ("torso") position as TUM-like rows
+    [t, x, y, z] on that sensor's clock, t = offset + (1 + drift 1e-6) tau (README "Simulator");
+    None without h5py, file or truth."""
+    try:
+        import h5py  # Debian python3-h5py
+    except ImportError:
+        return None
+    if not os.path.exists(h5_path):
+        return None
+    try:
+        with h5py.File(h5_path, "r") as h:
+            tr = h["truth"]
+            tau = np.asarray(tr["tau"][:], dtype=float)
+            p = np.asarray(tr["p_w_foot" if sensor == "foot" else "p_w_torso"][:], dtype=float)
+            off = float(tr.attrs[f"{sensor}_clock_offset_s"])
+            drift = float(tr.attrs[f"{sensor}_clock_drift_ppm"])
+    except (OSError, KeyError, ValueError):
+        return None
+    return np.column_stack([off + (1.0 + drift * 1e-6) * tau, p])
+
+
+def error_over_distance_aligned(est, truth, align_m=0.8):
+    """As error_over_distance, after the route protocol of vins_zupt (issue 5): the estimate's
+    origin moved onto the truth's and its heading turned onto the truth's at the first sample
+    align_m from the start (a foot VINS has no absolute heading)."""
+    g = interp_positions(truth, est[:, 0])
+    ok = np.all(np.isfinite(g), axis=1)
+    g, e = g[ok, :2], est[ok, 1:3]
+    if len(g) < 2:
+        return None, None
+    dg, de = g - g[0], e - e[0]
+    far = np.nonzero(np.linalg.norm(dg, axis=1) >= align_m)[0]
+    if len(far) == 0:
+        return None, None
+    k = far[0]
+    a = math.atan2(dg[k, 1], dg[k, 0]) - math.atan2(de[k, 1], de[k, 0])
+    c, s_ = math.cos(a), math.sin(a)
+    de = np.column_stack([c * de[:, 0] - s_ * de[:, 1], s_ * de[:, 0] + c * de[:, 1]])
+    travelled = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(g, axis=0), axis=1))])
+    return travelled, np.linalg.norm(de - dg, axis=1)
 
 
 class Recording:

@@ -32,8 +32,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from report_io import (GAITS, Recording, error_over_distance, load_csv, load_json, load_tum,  # noqa: E402
-                       read_pcd)
+from report_io import (GAITS, Recording, error_over_distance, error_over_distance_aligned,  # noqa: E402
+                       load_csv, load_json, load_tum, read_pcd, route_truth)
 
 SCENES = ["corridor", "court", "campus"]
 MODES = ["lins", "lins_vins", "lins_foot"]
@@ -417,12 +417,52 @@ def section_route(rep, run):
                         ("vins_route_virtual", "virtual foot IMU")):
         m = load_json(os.path.join(run, "metrics", name + ".json"))
         if m:
-            rows.append([label, fmt(m.get("distance_m"), 1), fmt(m.get("end_error_m"), 2), fmt(m.get("end_error_pct"), 2, " %")])
+            rows.append([label, html.escape(str(m.get("heading", "foot"))), fmt(m.get("distance_m"), 1),
+                         fmt(m.get("end_error_m"), 2), fmt(m.get("end_error_pct"), 2, " %")])
             rep.summary.append(f"VINS route ({label}): end error {fmt(m.get('end_error_pct'), 2)} % of {fmt(m.get('distance_m'), 0)} m")
         else:
             rep.miss(f"VINS route with the {label}", f"no metrics/{name}.json")
     if rows:
-        rep.table(["input", "distance m", "end error m", "end error % of distance"], rows)
+        rep.table(["input", "heading", "distance m", "end error m", "end error % of distance"], rows)
+    fig_route_error(rep, run)
+
+
+ROUTE_RUNS = (("route_foot", "simulated foot IMU", "foot", "tab:orange"),
+              ("route_foot_calibrated", "simulated foot IMU, calibrated", "foot", "tab:green"),
+              ("route_virtual", "virtual foot IMU", "torso", "tab:blue"))
+
+
+def fig_route_error(rep, run):
+    """Horizontal error over distance on the route, after vins_zupt's alignment (origin, and the
+    heading at 0.8 m): the virtual foot is on the torso clock, the simulated one on the foot's."""
+    h5 = os.path.join(run, "route", "route_350m.h5")
+    fig, ax = plt.subplots(figsize=(8, 4))
+    drawn, dmax = 0, 0.0
+    for name, label, clock, color in ROUTE_RUNS:
+        est = load_tum(os.path.join(run, "runs", name + ".tum"))
+        truth = route_truth(h5, clock)
+        if est is None or truth is None:
+            continue
+        d, e = error_over_distance_aligned(est, truth)
+        if d is None:
+            continue
+        ax.plot(d, e, color=color, lw=1.2, label=label)
+        drawn += 1
+        dmax = max(dmax, d[-1])
+    if not drawn:
+        plt.close(fig)
+        rep.miss("route: error over distance", f"no route trajectory with its truth ({h5})")
+        return
+    x = np.array([0.0, dmax])
+    for pct, ls, label in ((1.0, ":", "1 % (simulated foot bar)"), (4.0, "--", "4 % (virtual foot bar)")):
+        ax.plot(x, x * pct / 100, color="0.5", lw=0.8, ls=ls, label=label)
+    ax.set_xlabel("distance travelled m (truth)")
+    ax.set_ylabel("horizontal position error m")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    rep.fig(fig, "error_distance_route.png",
+            "VINS on the 350 m route: horizontal position error over the distance travelled, origin and "
+            "heading aligned at 0.8 m from the start as vins_zupt's end error is.")
 
 
 # ---------------------------------------------------------------------------------------------
