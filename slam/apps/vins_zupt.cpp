@@ -230,8 +230,7 @@ int main(int argc, char** argv) {
     const CsvInputConfig csv_cfg = ParseCsvInput(root);
     root.Finish();
     const bool heading_from_config = heading.empty();
-    if (heading_from_config) heading = cfg.heading_source;
-    if (heading != "foot" && heading != "torso") throw vins::InputError("--heading", heading, "must be foot or torso");
+    if (heading_from_config) heading = cfg.heading_source;  // both checked: CLI11 IsMember, NavigatorConfig::IsValid
 
     const bool is_h5 = input.size() > 3 && (input.substr(input.size() - 3) == ".h5" ||
                                             input.substr(input.size() - 5) == ".hdf5");

@@ -65,23 +65,25 @@ double TiltDeg(const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q_true
   return std::acos(std::clamp(up_est.dot(up_true), -1.0, 1.0)) * 180 / kPi;
 }
 
-TEST(SampleGap, TheGapHidesMostOfTheSwingRotation) {
-  const GapCase c = MakeCase();
+// The case's premise (fixture, not navigator): the interval's rates over the gap see a fraction
+// of the rotation across it.
+void ExpectTheGapHidesMostOfTheSwingRotation(const GapCase& c) {
   ASSERT_EQ(c.with_gap.size() + 17, c.foot.imu.size());  // 17 samples (85 ms) lost
-  // The rotation the interval's rates see against the true one across the gap.
   Eigen::Index g = 1;
   while (c.with_gap.t[g] - c.with_gap.t[g - 1] < 0.01) ++g;
   const size_t a = static_cast<size_t>(c.kept[static_cast<size_t>(g - 1)]), b = static_cast<size_t>(c.kept[static_cast<size_t>(g)]);
   const double dt = c.with_gap.t[g] - c.with_gap.t[g - 1];
   const double seen = 0.5 * (c.with_gap.gyro.row(g - 1) + c.with_gap.gyro.row(g)).norm() * dt;
   const double truth = Eigen::AngleAxisd(c.foot.q_w_b[a].inverse() * c.foot.q_w_b[b]).angle();
-  RecordProperty("true_rotation_rad", std::to_string(truth));
-  RecordProperty("seen_rotation_rad", std::to_string(seen));
+  ::testing::Test::RecordProperty("true_rotation_rad", std::to_string(truth));
+  ::testing::Test::RecordProperty("seen_rotation_rad", std::to_string(seen));
   EXPECT_GT(truth - seen, 0.35) << "true " << truth << " rad, seen " << seen;  // measured 0.92 vs 0.35 rad
 }
 
 TEST(SampleGap, BridgedTheNextStanceRestoresTheTiltAndTheTrack) {
   const GapCase c = MakeCase();
+  ExpectTheGapHidesMostOfTheSwingRotation(c);
+  if (HasFatalFailure()) return;
   const ZuptResult plain = RunZuptNavigator(c.with_gap, {}, Config(c.sc.rate_hz, 0.0), "gap");
   const ZuptResult bridged = RunZuptNavigator(c.with_gap, {}, Config(c.sc.rate_hz, 0.0125), "gap");
   EXPECT_EQ(plain.gaps_bridged, 0);

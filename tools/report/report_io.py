@@ -135,18 +135,27 @@ def interp_positions(truth, t):
     return out
 
 
-def error_over_distance(est, truth):
-    """(travelled m, horizontal error m) at the estimate's poses inside the truth's span: the
-    truth interpolated at each estimate time (as vins_eval does), travelled = cumulative 3D path
-    length of the matched truth, error = |p_est,xy - p_true,xy| unaligned (a run starts at the
-    true pose)."""
+def _matched(est, truth):
+    """(truth, estimate) positions at the estimate's times inside the truth's span, the truth
+    interpolated (as vins_eval does); None for fewer than 2."""
     g = interp_positions(truth, est[:, 0])
     ok = np.all(np.isfinite(g), axis=1)
-    g, e = g[ok], est[ok, 1:4]
-    if len(g) < 2:
+    return (g[ok], est[ok, 1:4]) if ok.sum() >= 2 else None
+
+
+def _travelled(p):
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
+
+
+def error_over_distance(est, truth):
+    """(travelled m, horizontal error m) at the estimate's poses inside the truth's span:
+    travelled = cumulative 3D path length of the matched truth, error = |p_est,xy - p_true,xy|
+    unaligned (a run starts at the true pose)."""
+    m = _matched(est, truth)
+    if m is None:
         return None, None
-    travelled = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(g, axis=0), axis=1))])
-    return travelled, np.linalg.norm(e[:, :2] - g[:, :2], axis=1)
+    g, e = m
+    return _travelled(g), np.linalg.norm(e[:, :2] - g[:, :2], axis=1)
 
 
 def route_truth(h5_path, sensor):
@@ -174,12 +183,12 @@ def route_truth(h5_path, sensor):
 def error_over_distance_aligned(est, truth, align_m=0.8):
     """As error_over_distance, after the route protocol of vins_zupt (issue 5): the estimate's
     origin moved onto the truth's and its heading turned onto the truth's at the first sample
-    align_m from the start (a foot VINS has no absolute heading)."""
-    g = interp_positions(truth, est[:, 0])
-    ok = np.all(np.isfinite(g), axis=1)
-    g, e = g[ok, :2], est[ok, 1:3]
-    if len(g) < 2:
+    align_m from the start (a foot VINS has no absolute heading); travelled is horizontal, as
+    vins_zupt's distance_m."""
+    m = _matched(est, truth)
+    if m is None:
         return None, None
+    g, e = m[0][:, :2], m[1][:, :2]
     dg, de = g - g[0], e - e[0]
     far = np.nonzero(np.linalg.norm(dg, axis=1) >= align_m)[0]
     if len(far) == 0:
@@ -188,8 +197,7 @@ def error_over_distance_aligned(est, truth, align_m=0.8):
     a = math.atan2(dg[k, 1], dg[k, 0]) - math.atan2(de[k, 1], de[k, 0])
     c, s_ = math.cos(a), math.sin(a)
     de = np.column_stack([c * de[:, 0] - s_ * de[:, 1], s_ * de[:, 0] + c * de[:, 1]])
-    travelled = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(g, axis=0), axis=1))])
-    return travelled, np.linalg.norm(de - dg, axis=1)
+    return _travelled(g), np.linalg.norm(de - dg, axis=1)
 
 
 class Recording:

@@ -83,8 +83,9 @@ AlignmentResult AlignFromStill(const ImuStream& imu, const AlignmentConfig& conf
       return x;
     };
     for (Eigen::Index i = r.begin; i < r.end; ++i) {
-      sum += sample(i);
-      sum2 += sample(i).cwiseAbs2();
+      const Eigen::Matrix<double, 6, 1> x = sample(i);
+      sum += x;
+      sum2 += x.cwiseAbs2();
     }
     bool extended = false;
     while (r.still_end + W <= n) {
@@ -95,8 +96,9 @@ AlignmentResult AlignFromStill(const ImuStream& imu, const AlignmentConfig& conf
         wn += imu.gyro.row(i).norm();
         fn += a;
         fn2 += a * a;
-        win += sample(i);
-        win2 += sample(i).cwiseAbs2();
+        const Eigen::Matrix<double, 6, 1> x = sample(i);
+        win += x;
+        win2 += x.cwiseAbs2();
       }
       const double m_f = fn / W;
       bool still = wn / W <= config.max_gyro_radps &&

@@ -129,6 +129,29 @@ bool Relevel(const ImuStream& foot, const std::vector<std::uint8_t>& stance, Eig
   return true;
 }
 
+/// NavigatorConfig::gap_bridge_s, velocity and position. Over a gap one sample's specific force
+/// (a touchdown impact, a push-off) would be held for the whole interval: the mechanization
+/// takes gravity alone instead, velocity and position continue at the velocity before the gap,
+/// and the unknown acceleration enters as white noise of sigma_a: Q of a constant-velocity
+/// model, Q_pp = s^2 dt^4/4, Q_pv = s^2 dt^3/2, Q_vv = s^2 dt^2 per axis.
+void BridgeGap(const NavigatorConfig& config, double dt, const Eigen::Vector3d& w_interval, int step,
+               Eskf& filter) {
+  const NavState before = filter.state();
+  const Eigen::Vector3d f_gravity = before.q_w_b.inverse() * (-filter.gravity().g_w()) + before.ba_b;
+  if (step == 1) filter.Predict(f_gravity, w_interval, dt);
+  else filter.PredictStateOnly(f_gravity, w_interval, dt);
+  filter.state().v_w = before.v_w;
+  filter.state().p_w = before.p_w + before.v_w * dt;
+  const double s2 = config.gap_acc_sigma_mps2 * config.gap_acc_sigma_mps2;
+  ErrCov P = filter.P();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  P.block<3, 3>(kP, kP) += s2 * std::pow(dt, 4) / 4.0 * I;
+  P.block<3, 3>(kP, kV) += s2 * std::pow(dt, 3) / 2.0 * I;
+  P.block<3, 3>(kV, kP) += s2 * std::pow(dt, 3) / 2.0 * I;
+  P.block<3, 3>(kV, kV) += s2 * dt * dt * I;
+  filter.set_P(P);
+}
+
 }  // namespace
 
 ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait,
@@ -208,30 +231,14 @@ ZuptResult RunZuptNavigator(const ImuStream& foot, const std::vector<Gait>& gait
                      filter.state().bg_b, prev_dt, dt, config.gyro_point_samples, config.coning_correction);
     const bool boundary = step == 1 || (k % step) == 0;
     const bool gap = config.gap_bridge_s > 0 && foot.t[k] - foot.t[k - 1] > config.gap_bridge_s;
-    const Eigen::Quaterniond q_before = filter.state().q_w_b;
-    const Eigen::Vector3d p_before = filter.state().p_w, v_before = filter.state().v_w;
-    // Over a gap one sample's specific force (a touchdown impact, a push-off) would be held for
-    // the whole interval: the mechanization takes gravity alone instead, and velocity and
-    // position continue at the velocity before the gap (NavigatorConfig::gap_bridge_s).
-    const Eigen::Vector3d f_step =
-        gap ? Eigen::Vector3d(q_before.inverse() * (-filter.gravity().g_w()) + filter.state().ba_b) : f_b;
-    if (step == 1) filter.Predict(f_step, w_interval, dt);
-    else filter.PredictStateOnly(f_step, w_interval, dt);
-    if (gap) {  // NavigatorConfig::gap_bridge_s
+    if (gap) {
+      BridgeGap(config, dt, w_interval, step, filter);
       relevel_pending = true;
       ++out.gaps_bridged;
-      filter.state().v_w = v_before;
-      filter.state().p_w = p_before + v_before * dt;
-      // The unknown acceleration over the gap, white with sigma_a: Q of a constant-velocity
-      // model, Q_pp = s^2 dt^4/4, Q_pv = s^2 dt^3/2, Q_vv = s^2 dt^2 per axis.
-      const double s2 = config.gap_acc_sigma_mps2 * config.gap_acc_sigma_mps2;
-      ErrCov P = filter.P();
-      const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-      P.block<3, 3>(kP, kP) += s2 * std::pow(dt, 4) / 4.0 * I;
-      P.block<3, 3>(kP, kV) += s2 * std::pow(dt, 3) / 2.0 * I;
-      P.block<3, 3>(kV, kP) += s2 * std::pow(dt, 3) / 2.0 * I;
-      P.block<3, 3>(kV, kV) += s2 * dt * dt * I;
-      filter.set_P(P);
+    } else if (step == 1) {
+      filter.Predict(f_b, w_interval, dt);
+    } else {
+      filter.PredictStateOnly(f_b, w_interval, dt);
     }
     if (relevel_pending && out.detection.stance[static_cast<size_t>(k)]) {
       relevel_pending = false;
