@@ -15,6 +15,10 @@ lins:
     max_acc_std: 0.3             # [m/s^2]
     correlate_tilt_with_acc_bias: true  # initial P: roll/pitch error = A * acc-bias error (nav_state.hpp
                                  # TiltErrorPerAccBias): a still start sees only their sum. Measured (README "LINS")
+    tilt_uncertainty_in: attitude  # ... that shared unknown as the initial roll/pitch (attitude) or as the
+                                 # world frame's gravity direction (gravity; pair with vins_slam --anchor gravity).
+                                 # Measured on three seeds (README "LINS", item 1): gravity is better on the court,
+                                 # worse in the corridor, mixed on the campus; attitude stays the default
   features:
     half_window: 5               # eq. (3) neighbours per side
     sectors: 6

@@ -83,6 +83,11 @@ int main(int argc, char** argv) {
     int threads = 1;
     app.add_option("--models", models_dir, "folder with gait_classifier.pt and models.yaml (mode lins+vins)");
     app.add_option("--threads", threads, "intra-op threads of the models")->check(CLI::PositiveNumber);
+    std::string anchor = "full";
+    app.add_option("--anchor", anchor,
+                   "how the estimate is placed onto the truth: full (the true first pose) or gravity "
+                   "(levelled by the run's own gravity estimate, then the true first position and heading)")
+        ->check(CLI::IsMember({"full", "gravity"}));
     VINS_PARSE_CLI(app, argc, argv);
     const auto modes = Modes();
     if (!modes.count(mode)) throw vins::InputError("--mode", mode, "unknown mode (" + modes_help + ")");
@@ -149,9 +154,22 @@ int main(int argc, char** argv) {
       for (const auto& r : results) {
         if (!r.has_pose) continue;
         const vins::eval::StampedPose g = vins::eval::Interpolate(truth, r.t);
-        // Full pose: the filter's own initial roll/pitch error (accelerometer bias, not
-        // observable from a still start) would otherwise tilt the whole map and trajectory.
-        T_w_est.linear() = g.q_w_b.toRotationMatrix() * r.state.R_w_b.transpose();
+        if (anchor == "full") {
+          // Full pose: the filter's own initial roll/pitch error (accelerometer bias, not
+          // observable from a still start) would otherwise tilt the whole map and trajectory.
+          T_w_est.linear() = g.q_w_b.toRotationMatrix() * r.state.R_w_b.transpose();
+        } else {
+          // Gravity: the estimate levels itself. Its world frame is rotated so that the run's
+          // final gravity estimate points down (the smallest such rotation), then turned about
+          // z onto the true first heading; roll and pitch are the estimator's own.
+          const Eigen::Vector3d down = results.back().state.g_w.normalized();
+          const Eigen::Matrix3d R_lev =
+              Eigen::Quaterniond::FromTwoVectors(down, -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          const Eigen::Vector3d x_est = R_lev * r.state.R_w_b.col(0);
+          const Eigen::Vector3d x_true = g.q_w_b.toRotationMatrix().col(0);
+          const double dpsi = std::atan2(x_true.y(), x_true.x()) - std::atan2(x_est.y(), x_est.x());
+          T_w_est.linear() = Eigen::AngleAxisd(dpsi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_lev;
+        }
         T_w_est.translation() = g.p_w - T_w_est.linear() * r.state.p_w;
         break;
       }
@@ -160,7 +178,7 @@ int main(int argc, char** argv) {
     std::ostringstream csv;
     csv << "t,ms,points,edge_features,planar_features,edge_matches,planar_matches,iterations,converged,"
            "updated,keyframe,eig_F0,eig_F1,eig_F2,eig_T0,eig_T1,eig_T2,zhang_min,degenerate,"
-           "degenerate_eq2,degenerate_zhang,dir_x,dir_y,dir_z,degenerate_directions,status,loop_closed,vins_active,vins_rows,vins_trigger,ba_x,ba_y,ba_z\n";
+           "degenerate_eq2,degenerate_zhang,dir_x,dir_y,dir_z,degenerate_directions,status,loop_closed,vins_active,vins_rows,vins_trigger,ba_x,ba_y,ba_z,g_x,g_y,g_z\n";
     int vins_active_scans = 0;
     std::vector<double> ms;
     double part[4] = {0, 0, 0, 0};
@@ -192,7 +210,8 @@ int main(int argc, char** argv) {
           << int(d.degenerate_zhang) << std::fixed << std::setprecision(4) << ',' << dir.x() << ','
           << dir.y() << ',' << dir.z() << ',' << d.degenerate_directions << ',' << vins::lins::ToString(r.status) << ',' << int(r.loop_closed) << FusionColumns(fusion_mode, r.t, vins_active_scans)
           << std::scientific << std::setprecision(4) << ',' << r.state.ba.x() << ',' << r.state.ba.y() << ','
-          << r.state.ba.z() << '\n';
+          << r.state.ba.z() << ',' << r.state.g_w.x() << ',' << r.state.g_w.y() << ',' << r.state.g_w.z()
+          << '\n';
     }
     if (scans.dropped_nan_points() > 0)
       vins::log::Warn(seq_path + ": /lidar/points: dropped " + std::to_string(scans.dropped_nan_points()) +

@@ -45,6 +45,7 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     i.Read("max_gyro_std", c.init.max_gyro_std);
     i.Read("max_acc_std", c.init.max_acc_std);
     i.Read("correlate_tilt_with_acc_bias", c.init.correlate_tilt_with_acc_bias);
+    i.Read("tilt_uncertainty_in", c.init.tilt_uncertainty_in);
     i.Finish();
   }
   {

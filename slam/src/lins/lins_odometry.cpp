@@ -26,6 +26,8 @@ std::string ToString(LinsStatus s) {
 std::string InitConfig::Validate() const {
   if (!(still_s > 0)) return "init.still_s: must be > 0";
   if (!(max_gyro_std > 0) || !(max_acc_std > 0)) return "init.max_*_std: must be > 0";
+  if (tilt_uncertainty_in != "attitude" && tilt_uncertainty_in != "gravity")
+    return "init.tilt_uncertainty_in: must be attitude or gravity, got '" + tilt_uncertainty_in + "'";
   return "";
 }
 std::string IeskfConfig::Validate() const {
@@ -130,7 +132,7 @@ bool LinsOdometry::TryInitialize(double t_end) {
   P_.block<3, 3>(kIdxBg, kIdxBg).diagonal().setConstant(1e-6);
   P_.block<3, 3>(kIdxBa, kIdxBa).diagonal().setConstant(4e-3);
   P_.block<3, 3>(kIdxGrav, kIdxGrav).diagonal().setConstant(1e-8);
-  if (cfg_.init.correlate_tilt_with_acc_bias) {
+  if (cfg_.init.correlate_tilt_with_acc_bias && cfg_.init.tilt_uncertainty_in == "attitude") {
     // The tilt is as uncertain as the bias and moves with it: dtheta = A db_a (nav_state.hpp),
     // so P_theta,theta = A S A^T, P_theta,ba = A S, plus the heading's own small variance.
     const Eigen::Matrix3d A = TiltErrorPerAccBias(cfg_.gravity_mps2 * up_b);
@@ -139,6 +141,18 @@ bool LinsOdometry::TryInitialize(double t_end) {
     P_.block<3, 3>(kIdxRot, kIdxRot) = A * S * A.transpose() + yaw + 1e-8 * Eigen::Matrix3d::Identity();
     P_.block<3, 3>(kIdxRot, kIdxBa) = A * S;
     P_.block<3, 3>(kIdxBa, kIdxRot) = (A * S).transpose();
+  } else if (cfg_.init.correlate_tilt_with_acc_bias) {
+    // World = the frame of the first attitude, so that attitude is exact; the still sees
+    // f = R^T(-g_w) + b_a with R^T g e_z = f by construction, hence dg = R db_a. Its vertical
+    // part would change |g|, which is known: dg = Pi_h R db_a, Pi_h = I - e_z e_z^T, so
+    // P_gg = J S J^T, P_g,ba = J S with J = Pi_h R.
+    Eigen::Matrix3d J = x_.R_w_b;
+    J.row(2).setZero();
+    const Eigen::Matrix3d S = P_.block<3, 3>(kIdxBa, kIdxBa);
+    P_.block<3, 3>(kIdxRot, kIdxRot) = 1e-8 * Eigen::Matrix3d::Identity();
+    P_.block<3, 3>(kIdxGrav, kIdxGrav) = J * S * J.transpose() + 1e-8 * Eigen::Matrix3d::Identity();
+    P_.block<3, 3>(kIdxGrav, kIdxBa) = J * S;
+    P_.block<3, 3>(kIdxBa, kIdxGrav) = (J * S).transpose();
   }
   status_ = LinsStatus::kTracking;
   log::Info("LINS initialized at t = " + std::to_string(t_end) + " from " + std::to_string(w.size()) +

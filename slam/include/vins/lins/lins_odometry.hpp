@@ -45,6 +45,13 @@ struct InitConfig {
   /// Initial covariance: the roll/pitch error and the accelerometer bias are one unknown from a
   /// still start (TiltErrorPerAccBias); false: independent (tilt 0.18 deg, bias 0.063 m/s^2).
   bool correlate_tilt_with_acc_bias = true;
+  /// Where that shared unknown lives (with correlate_tilt_with_acc_bias):
+  /// "attitude": the initial roll/pitch, dtheta = A db_a, in a world frame taken as level;
+  /// "gravity": the world frame is the one the first attitude defines (that attitude exact in
+  /// it), and its gravity vector is uncertain instead, dg = Pi_h R db_a (README "LINS", item 1).
+  /// The LiDAR map is built in that frame from the first scan on, so "gravity" is the one
+  /// the map does not contradict.
+  std::string tilt_uncertainty_in = "attitude";
   std::string Validate() const;
 };
 
