@@ -120,6 +120,44 @@ def check_derived_configs():
     check(all(s["gait"] == "walk" for s in cor["route"]["schedule"]), "corridor_short.yaml: not a walk")
 
 
+def quat_rot(q):
+    """Rotation matrix of a TUM quaternion (qx, qy, qz, qw)."""
+    x, y, z, w = q
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+
+
+def check_gravity_anchor(sequence, out, logs):
+    """vins_slam --anchor gravity with the gravity tilt prior: the first pose is the true position and
+    heading, and its roll/pitch are the estimator's own (within a degree of the truth, not equal)."""
+    import math
+    cfg = load_yaml(os.path.join(SRC, "configs/slam.yaml"))
+    cfg["lins"]["init"]["tilt_uncertainty_in"] = "gravity"
+    cfg_path = os.path.join(out, "slam_gravity.yaml")
+    with open(cfg_path, "w") as f:
+        yaml.safe_dump(cfg, f)
+    run = os.path.join(out, "runs", "corridor", "lins_gravity_anchor")
+    if step("slam_corridor_gravity_anchor", [exe("vins_slam"), "--sequence", sequence, "--config", cfg_path,
+                                             "--mode", "lins", "--anchor", "gravity", "--out", run], logs):
+        return
+    first = [float(v) for v in open(os.path.join(run, "trajectory.tum")).readline().split()]
+    truth = [[float(v) for v in line.split()] for line in open(os.path.join(run, "truth.tum")) if line.strip()]
+    g = min(truth, key=lambda r: abs(r[0] - first[0]))
+    check(abs(g[0] - first[0]) < 0.011, f"gravity anchor: no truth within 11 ms of {first[0]}")
+    Re, Rt = quat_rot(first[4:8]), quat_rot(g[4:8])
+    dp = math.dist(first[1:4], g[1:4])
+    dpsi = math.atan2(Re[1][0], Re[0][0]) - math.atan2(Rt[1][0], Rt[0][0])
+    dpsi = (dpsi + math.pi) % (2 * math.pi) - math.pi
+    tilt = math.degrees(math.acos(max(-1.0, min(1.0, sum(Re[i][2] * Rt[i][2] for i in range(3))))))
+    print(f"gravity anchor: first pose {dp * 1000:.1f} mm from the truth (50 Hz truth), heading "
+          f"{math.degrees(dpsi):.4f} deg, body z {tilt:.3f} deg from the true body z")
+    check(dp < 0.02, f"gravity anchor: first position {dp:.3f} m from the truth")
+    check(abs(dpsi) < 0.2 * math.pi / 180, f"gravity anchor: first heading {math.degrees(dpsi):.3f} deg off")
+    check(1e-4 < tilt < 1.0, f"gravity anchor: first tilt {tilt:.4f} deg from the truth (expected the "
+                             f"estimator's own, within 1 deg)")
+
+
 def check_bad_manifest(models, sequence, out):
     """A manifest whose sha256 no longer matches an export: exit 2, the file named, no trajectory."""
     bad = os.path.join(out, "models_bad_sha")
@@ -223,6 +261,7 @@ def run_pipeline(out):
                     "--out", os.path.join(out, "report")], logs)
     check(os.path.isfile(os.path.join(out, "report", "index.html")), "report: index.html not written")
 
+    check_gravity_anchor(sequence, out, logs)
     check_bad_manifest(models, sequence, out)
 
 
