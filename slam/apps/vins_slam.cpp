@@ -21,6 +21,7 @@
 #include "vins/lidar_sim/sequence.hpp"
 #include "vins/lins/lins_config_yaml.hpp"
 #include "vins/lins/lins_odometry.hpp"
+#include "vins/lins/pose_graph.hpp"
 #include "vins/runtime/slam_modes.hpp"
 #include "loop_closure_json.hpp"
 
@@ -55,6 +56,28 @@ vins::eval::Trajectory TruthOnTorsoClock(const vins::RecordingTruth& tr) {
     out.push_back(p);
   }
   return out;
+}
+
+/// The transform that places the estimate's world onto the truth's, from the first estimated
+/// state and the true pose at its time (--anchor). full: the true first pose; the filter's own
+/// initial roll/pitch error (accelerometer bias, not observable from a still start) would
+/// otherwise tilt the whole map and trajectory. gravity: the estimate levels itself -- its world
+/// is rotated so that the run's final gravity estimate g_w_final points down (the smallest such
+/// rotation), then about z onto the true first heading; roll and pitch are the estimator's own.
+Eigen::Isometry3d PlaceOnTruth(const std::string& anchor, const vins::eval::StampedPose& truth_first,
+                               const vins::lins::NavState& first, const Eigen::Vector3d& g_w_final) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Matrix3d R_true = truth_first.q_w_b.toRotationMatrix();
+  if (anchor == "full") {
+    T.linear() = R_true * first.R_w_b.transpose();
+  } else {
+    const Eigen::Matrix3d R_lev =
+        Eigen::Quaterniond::FromTwoVectors(g_w_final.normalized(), -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    using vins::lins::YawOf;
+    T.linear() = vins::lins::RotZ(YawOf(R_true) - YawOf(R_lev * first.R_w_b)) * R_lev;
+  }
+  T.translation() = truth_first.p_w - T.linear() * first.p_w;
+  return T;
 }
 
 /// The per-scan fusion columns of scans.csv: vins_active, vins_rows, vins_trigger.
@@ -153,24 +176,7 @@ int main(int argc, char** argv) {
       truth = TruthOnTorsoClock(*seq.recording.truth);
       for (const auto& r : results) {
         if (!r.has_pose) continue;
-        const vins::eval::StampedPose g = vins::eval::Interpolate(truth, r.t);
-        if (anchor == "full") {
-          // Full pose: the filter's own initial roll/pitch error (accelerometer bias, not
-          // observable from a still start) would otherwise tilt the whole map and trajectory.
-          T_w_est.linear() = g.q_w_b.toRotationMatrix() * r.state.R_w_b.transpose();
-        } else {
-          // Gravity: the estimate levels itself. Its world frame is rotated so that the run's
-          // final gravity estimate points down (the smallest such rotation), then turned about
-          // z onto the true first heading; roll and pitch are the estimator's own.
-          const Eigen::Vector3d down = results.back().state.g_w.normalized();
-          const Eigen::Matrix3d R_lev =
-              Eigen::Quaterniond::FromTwoVectors(down, -Eigen::Vector3d::UnitZ()).toRotationMatrix();
-          const Eigen::Vector3d x_est = R_lev * r.state.R_w_b.col(0);
-          const Eigen::Vector3d x_true = g.q_w_b.toRotationMatrix().col(0);
-          const double dpsi = std::atan2(x_true.y(), x_true.x()) - std::atan2(x_est.y(), x_est.x());
-          T_w_est.linear() = Eigen::AngleAxisd(dpsi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_lev;
-        }
-        T_w_est.translation() = g.p_w - T_w_est.linear() * r.state.p_w;
+        T_w_est = PlaceOnTruth(anchor, vins::eval::Interpolate(truth, r.t), r.state, results.back().state.g_w);
         break;
       }
     }

@@ -19,6 +19,7 @@ Environment: VINS_BUILD_DIR, VINS_SOURCE_DIR (set by ctest); VINS_E2E_SEED (simu
 default 1; for checking the margins on other seeds by hand); VINS_E2E_KEEP=DIR keeps the outputs.
 """
 import json
+import math
 import os
 import re
 import shutil
@@ -131,7 +132,6 @@ def quat_rot(q):
 def check_gravity_anchor(sequence, out, logs):
     """vins_slam --anchor gravity with the gravity tilt prior: the first pose is the true position and
     heading, and its roll/pitch are the estimator's own (near the truth's, not equal)."""
-    import math
     cfg = load_yaml(os.path.join(SRC, "configs/slam.yaml"))
     cfg["lins"]["init"]["tilt_uncertainty_in"] = "gravity"
     cfg_path = os.path.join(out, "slam_gravity.yaml")
