@@ -17,8 +17,9 @@ lins:
                                  # TiltErrorPerAccBias): a still start sees only their sum. Measured (README "LINS")
     tilt_uncertainty_in: attitude  # ... that shared unknown as the initial roll/pitch (attitude) or as the
                                  # world frame's gravity direction (gravity; pair with vins_slam --anchor gravity).
-                                 # Measured on three seeds (README "LINS", item 1): gravity is better on the court,
-                                 # worse in the corridor, mixed on the campus; attitude stays the default
+                                 # Measured on three seeds (README "LINS", item 1): gravity is better on the court and
+                                 # campus, worse in the corridor (default seed: over the 5 % bar); attitude stays the default
+    gravity_release_turn_deg: 45 # [deg] gravity: the bias / gravity-tilt split enters P after this heading change
   features:
     half_window: 5               # eq. (3) neighbours per side
     sectors: 6

@@ -36,6 +36,7 @@ StillStart Tilted() { return {Exp(Eigen::Vector3d(0.08, -0.05, 0.9)), Eigen::Vec
 TEST(LinsInit, GravityPriorMovesTheGravityDirectionWithTheBias) {
   LinsConfig cfg;
   cfg.init.tilt_uncertainty_in = "gravity";
+  cfg.init.gravity_release_turn_deg = 0;  // the split from the start
   const Init init = Initialized(cfg, Tilted());
   const StateCov& P = init.P;
   const Eigen::Matrix3d R = init.x.R_w_b;
@@ -63,6 +64,44 @@ TEST(LinsInit, GravityPriorMovesTheGravityDirectionWithTheBias) {
   C0.block<3, 3>(0, 3).setZero();
   C0.block<3, 3>(3, 0).setZero();
   EXPECT_GT((perp * D * C0 * D.transpose() * perp).norm(), 0.5 * S.norm());
+}
+
+// gravity_release_turn_deg: the bias/gravity split enters P once the heading has turned. The
+// body turns in place about the world vertical, so its specific force stays that of the still.
+TEST(LinsInit, GravityTiltSplitWaitsForATurn) {
+  LinsConfig cfg;
+  cfg.init.tilt_uncertainty_in = "gravity";
+  cfg.init.gravity_release_turn_deg = 45;
+  cfg.failure.max_bad_scans = 1000;  // the sweeps are empty: IMU only
+  const StillStart s = Tilted();
+  const double w = 0.5;  // [rad/s] about the world vertical, from t = 1.7 s
+  const Eigen::Vector3d f = s.R_w_b.transpose() * Eigen::Vector3d(0, 0, cfg.gravity_mps2) + s.b_a;
+  const Eigen::Vector3d gyro_turn = s.R_w_b.transpose() * Eigen::Vector3d(0, 0, w);
+  LinsOdometry lins(cfg);
+  for (int k = 0; k <= 1100; ++k) {
+    const double t = 0.005 * k;
+    lins.AddImu({t, f, t < 1.7 ? Eigen::Vector3d::Zero() : gyro_turn});
+  }
+  auto P_gg_h = [&]() { return lins.covariance()(kIdxGrav, kIdxGrav) + lins.covariance()(kIdxGrav + 1, kIdxGrav + 1); };
+  double turned_deg = 0, before = -1, after = -1;
+  for (int i = 0; i < 40; ++i) {
+    RawScan scan;
+    scan.t0 = 1.5 + 0.1 * i;
+    scan.duration_s = 0.1;
+    lins.ProcessScan(scan);
+    turned_deg = std::max(0.0, scan.t0 + 0.1 - 1.7) * w * 180 / M_PI;
+    if (i == 0) {
+      const Eigen::Vector3d fh = f.normalized();
+      const Eigen::Matrix3d P_ba = lins.covariance().block<3, 3>(kIdxBa, kIdxBa);
+      EXPECT_LT((P_ba - fh * fh.transpose() * P_ba * fh * fh.transpose()).norm(), 1e-6);  // across f: known
+      EXPECT_GT(fh.dot(P_ba * fh), 1e-3);                                                   // along f: the prior
+    }
+    if (turned_deg < 40) before = P_gg_h();
+    if (turned_deg > 50 && after < 0) after = P_gg_h();
+  }
+  const double S = 4e-3;  // the bias prior per axis (lins_odometry.cpp)
+  EXPECT_LT(before, 1e-6) << "the split entered before the turn";
+  EXPECT_GT(after, 0.5 * 2 * S) << "the split did not enter after " << turned_deg << " deg";
 }
 
 TEST(LinsInit, AttitudePriorKeepsGravityFixed) {

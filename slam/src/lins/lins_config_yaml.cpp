@@ -46,6 +46,7 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     i.Read("max_acc_std", c.init.max_acc_std);
     i.Read("correlate_tilt_with_acc_bias", c.init.correlate_tilt_with_acc_bias);
     i.Read("tilt_uncertainty_in", c.init.tilt_uncertainty_in);
+    i.Read("gravity_release_turn_deg", c.init.gravity_release_turn_deg);
     i.Finish();
   }
   {

@@ -1,5 +1,7 @@
 #include "vins/lins/lins_odometry.hpp"
 
+#include "vins/lins/pose_graph.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -28,6 +30,8 @@ std::string InitConfig::Validate() const {
   if (!(max_gyro_std > 0) || !(max_acc_std > 0)) return "init.max_*_std: must be > 0";
   if (tilt_uncertainty_in != "attitude" && tilt_uncertainty_in != "gravity")
     return "init.tilt_uncertainty_in: must be attitude or gravity, got '" + tilt_uncertainty_in + "'";
+  if (!(gravity_release_turn_deg >= 0 && gravity_release_turn_deg <= 180))
+    return "init.gravity_release_turn_deg: must be in [0, 180]";
   return "";
 }
 std::string IeskfConfig::Validate() const {
@@ -92,6 +96,22 @@ void LinsOdometry::Fail(const std::string& why) {
   log::Error("LINS failed at t = " + std::to_string(x_.t) + ": " + why);
 }
 
+void LinsOdometry::MaybeReleaseGravitySplit() {
+  auto& g = gravity_split_;
+  if (!g.pending) return;
+  const double turned = std::abs(WrapAngle(YawOf(x_.R_w_b) - g.yaw0)) * 180.0 / M_PI;
+  if (turned < cfg_.init.gravity_release_turn_deg) return;
+  // The mode dba = w, dg = R0 w (InitConfig::gravity_release_turn_deg) enters with its prior.
+  P_.block<3, 3>(kIdxBa, kIdxBa) += g.S_perp;
+  P_.block<3, 3>(kIdxGrav, kIdxGrav) += g.R0 * g.S_perp * g.R0.transpose();
+  P_.block<3, 3>(kIdxGrav, kIdxBa) += g.R0 * g.S_perp;
+  P_.block<3, 3>(kIdxBa, kIdxGrav) += (g.R0 * g.S_perp).transpose();
+  g.pending = false;
+  if (cfg_.init.gravity_release_turn_deg > 0)
+    log::Info("LINS: heading turned " + std::to_string(turned) + " deg at t = " + std::to_string(x_.t) +
+              ": the accelerometer bias / gravity tilt split is now estimated");
+}
+
 bool LinsOdometry::TryInitialize(double t_end) {
   // Still start: the samples of the last still_s seconds before t_end give the gravity
   // direction (roll, pitch; yaw = 0) and the gyro bias.
@@ -143,16 +163,22 @@ bool LinsOdometry::TryInitialize(double t_end) {
     P_.block<3, 3>(kIdxBa, kIdxRot) = (A * S).transpose();
   } else if (cfg_.init.correlate_tilt_with_acc_bias) {
     // World = the frame of the first attitude, so that attitude is exact; the still sees
-    // f = R^T(-g_w) + b_a with R^T g e_z = f by construction, hence dg = R db_a. Its vertical
-    // part would change |g|, which is known: dg = Pi_h R db_a, Pi_h = I - e_z e_z^T, so
-    // P_gg = J S J^T, P_g,ba = J S with J = Pi_h R.
-    Eigen::Matrix3d J = x_.R_w_b;
-    J.row(2).setZero();
+    // f = R^T(-g_w) + b_a with R^T g e_z = f by construction, hence dg = R db_a. Its part along
+    // f would change |g|, which is known: with w = Pi_perp db_a (Pi_perp = I - f^ f^T, body),
+    // dg = R w = Pi_h R db_a, so P_gg = R S_perp R^T, P_g,ba = R S_perp, S_perp = Pi_perp S Pi_perp.
     const Eigen::Matrix3d S = P_.block<3, 3>(kIdxBa, kIdxBa);
+    const Eigen::Matrix3d Pi_perp = Eigen::Matrix3d::Identity() - up_b * up_b.transpose();
+    const Eigen::Matrix3d S_perp = Pi_perp * S * Pi_perp;
     P_.block<3, 3>(kIdxRot, kIdxRot) = 1e-8 * Eigen::Matrix3d::Identity();
-    P_.block<3, 3>(kIdxGrav, kIdxGrav) = J * S * J.transpose() + 1e-8 * Eigen::Matrix3d::Identity();
-    P_.block<3, 3>(kIdxGrav, kIdxBa) = J * S;
-    P_.block<3, 3>(kIdxBa, kIdxGrav) = (J * S).transpose();
+    gravity_split_ = PendingGravitySplit{true, YawOf(x_.R_w_b), x_.R_w_b, S_perp};
+    if (cfg_.init.gravity_release_turn_deg > 0) {
+      // Until the release only the bias along f is unknown (the rest the still determined).
+      const Eigen::Matrix3d Pi_f = up_b * up_b.transpose();
+      P_.block<3, 3>(kIdxBa, kIdxBa) = Pi_f * S * Pi_f + 1e-8 * Eigen::Matrix3d::Identity();
+    } else {
+      P_.block<3, 3>(kIdxBa, kIdxBa) -= S_perp;
+      MaybeReleaseGravitySplit();
+    }
   }
   status_ = LinsStatus::kTracking;
   log::Info("LINS initialized at t = " + std::to_string(t_end) + " from " + std::to_string(w.size()) +
@@ -521,6 +547,7 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
   tp = Clock::now();
   Update(f, res);
   res.ms_update = ms_since(tp);
+  MaybeReleaseGravitySplit();
   tp = Clock::now();
   if (status_ != LinsStatus::kFailed) {
     if (!res.updated) {

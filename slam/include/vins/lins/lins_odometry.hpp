@@ -52,6 +52,12 @@ struct InitConfig {
   /// The LiDAR map is built in that frame from the first scan on, so "gravity" is the one
   /// the map does not contradict.
   std::string tilt_uncertainty_in = "attitude";
+  /// [deg] With "gravity": the split between bias and gravity tilt enters the covariance only
+  /// once the heading has turned this far from the first. Before, a straight walk cannot observe
+  /// it (the pair cancels in the acceleration while the body keeps its heading), and an EKF that
+  /// carries it lets it wander on the gait's sway (README "LINS", item 1); the still's own
+  /// information (the bias across f is what tilts gravity) holds until then. 0: from the start.
+  double gravity_release_turn_deg = 45.0;
   std::string Validate() const;
 };
 
@@ -199,6 +205,15 @@ class LinsOdometry {
   ExternalConstraint* external_ = nullptr;
   std::unique_ptr<LoopClosure> loop_;
   Eigen::Matrix3d degenerate_sum_ = Eigen::Matrix3d::Zero();  ///< sum of degenerate projectors since the last keyframe
+  /// InitConfig::gravity_release_turn_deg: the bias/gravity split still to enter P, dba = w,
+  /// dg = R0 w with w ~ N(0, S_perp) (w across the still's specific force).
+  struct PendingGravitySplit {
+    bool pending = false;
+    double yaw0 = 0;            ///< [rad] heading at the start
+    Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
+    Eigen::Matrix3d S_perp = Eigen::Matrix3d::Zero();
+  } gravity_split_;
+  void MaybeReleaseGravitySplit();
   int scans_since_kf_ = 0;
 };
 
