@@ -156,8 +156,9 @@ def check_gravity_anchor(sequence, out, logs):
           f"{math.degrees(dpsi):.4f} deg, body z {tilt:.3f} deg from the true body z")
     check(dp < 0.02, f"gravity anchor: first position {dp:.3f} m from the truth")
     check(abs(dpsi) < 0.2 * math.pi / 180, f"gravity anchor: first heading {math.degrees(dpsi):.3f} deg off")
-    # Measured 0.86 deg here: a straight corridor cannot split the bias from the gravity tilt, so the
-    # gravity estimate wanders (README "LINS", item 1); beyond 3 deg the levelling itself is wrong.
+    # Measured 0.84 deg here: the short corridor never turns, so the bias / gravity-tilt split is never
+    # released (init.gravity_release_turn_deg) and the level stays the still's, off by the torso
+    # unit's horizontal bias over g (README "LINS", item 1); beyond 3 deg the levelling itself is wrong.
     check(1e-4 < tilt < 3.0, f"gravity anchor: first tilt {tilt:.4f} deg from the truth (expected the "
                              f"estimator's own, within 3 deg)")
 
