@@ -9,6 +9,11 @@ lins:
     acc_bias_walk: 2.0e-4        # [m/s^2/sqrt(s)]
     gyro_bias_walk: 2.0e-5       # [rad/s/sqrt(s)]
     gravity_mps2: 9.80665
+    gravity_walk: 2.0e-3         # [m/s^2/sqrt(s)] random walk of g_w: the LiDAR map's level is only as good as
+                                 # the odometry that built it, and it wanders against true gravity (shipped lins+vins
+                                 # before this key, seeds 1-3, every scene: 5-10 mrad of tilt error vs the truth after
+                                 # 100-200 s, <= 0.4-0.7 mrad/sqrt(s)); 2e-3 / g = 0.2 mrad/sqrt(s). Measured (README
+                                 # "LINS", item 2): corridor and court better in 12 of 13 runs, campus mixed; 0: g_w fixed
   init:
     still_s: 1.0                 # [s] still IMU data before the first scan
     max_gyro_std: 0.02           # [rad/s]
