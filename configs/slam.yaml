@@ -99,6 +99,14 @@ fusion:
     multi_direction_always: true     # >= 2 degenerate directions trigger regardless of travel
     on_scans: 2                      # hysteresis [scans]
     off_scans: 10
+  stride_scale:                      # the stride speed calibrated against LINS where the LiDAR holds (README
+    enabled: true                    # "Fusion", item 3): k = median over strides of LINS chord / stride length.
+    virtual_foot_only: true          # lins+vins only: the real foot's strides have no length error to calibrate
+    min_distance_m: 5                # [m] calibrated stride length before k is used
+    window_m: 40                     # [m] k from the newest this much stride length
+    max_correction: 0.2              # |k - 1| at most this
+    min_run_age_s: 6                 # [s] a VINS run's first strides are short (young filter): not used
+    max_gap_s: 1.0                   # [s] a longer gap between strides starts a new VINS run
   virtual_imu:                       # lins+vins: when the virtual foot IMU and its VINS are computed
     on_demand: true                  # only while the switch is on (false: whole torso stream up front)
     warmup_s: 6                      # [s] torso history synthesized when it switches on (> latency + window)

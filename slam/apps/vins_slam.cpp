@@ -80,13 +80,14 @@ Eigen::Isometry3d PlaceOnTruth(const std::string& anchor, const vins::eval::Stam
   return T;
 }
 
-/// The per-scan fusion columns of scans.csv: vins_active, vins_rows, vins_trigger.
+/// The per-scan fusion columns of scans.csv: vins_active, vins_rows, vins_trigger, vins_speed_scale.
 std::string FusionColumns(const vins::runtime::FusionMode& m, double t, int& active_scans) {
   const vins::fusion::FusionScanLog* fl = m.fusion ? m.fusion->Find(t) : nullptr;
   const bool active = fl && fl->active;
   active_scans += active ? 1 : 0;
   return "," + std::to_string(active ? 1 : 0) + "," + std::to_string(fl ? fl->rows : 0) + "," +
-         (fl ? vins::fusion::ToString(fl->trigger) : std::string("none"));
+         (fl ? vins::fusion::ToString(fl->trigger) : std::string("none")) + "," +
+         std::to_string(fl ? fl->speed_scale : 1.0);
 }
 
 }  // namespace
@@ -184,7 +185,7 @@ int main(int argc, char** argv) {
     std::ostringstream csv;
     csv << "t,ms,points,edge_features,planar_features,edge_matches,planar_matches,iterations,converged,"
            "updated,keyframe,eig_F0,eig_F1,eig_F2,eig_T0,eig_T1,eig_T2,zhang_min,degenerate,"
-           "degenerate_eq2,degenerate_zhang,dir_x,dir_y,dir_z,degenerate_directions,status,loop_closed,vins_active,vins_rows,vins_trigger,ba_x,ba_y,ba_z,g_x,g_y,g_z\n";
+           "degenerate_eq2,degenerate_zhang,dir_x,dir_y,dir_z,degenerate_directions,status,loop_closed,vins_active,vins_rows,vins_trigger,vins_speed_scale,ba_x,ba_y,ba_z,g_x,g_y,g_z\n";
     int vins_active_scans = 0;
     std::vector<double> ms;
     double part[4] = {0, 0, 0, 0};

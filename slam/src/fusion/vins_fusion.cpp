@@ -19,7 +19,9 @@ std::string FusionConfig::Validate() const {
   if (!e.empty()) return e;
   e = virtual_imu.Validate();
   if (!e.empty()) return e;
-  return constraint.Validate();
+  e = constraint.Validate();
+  if (!e.empty()) return e;
+  return stride_scale.enabled ? stride_scale.Validate() : std::string();
 }
 
 FusionConfig ParseFusionConfig(YamlMap& fusion) {
@@ -44,6 +46,17 @@ FusionConfig ParseFusionConfig(YamlMap& fusion) {
   k.Read("huber_k", c.constraint.huber_k);
   k.Read("heading_jacobian", c.constraint.heading_jacobian);
   k.Finish();
+  if (fusion.Has("stride_scale")) {
+    YamlMap s = fusion.Child("stride_scale");
+    s.Read("enabled", c.stride_scale.enabled);
+    s.Read("virtual_foot_only", c.stride_scale.virtual_foot_only);
+    s.Read("min_distance_m", c.stride_scale.min_distance_m);
+    s.Read("window_m", c.stride_scale.window_m);
+    s.Read("max_correction", c.stride_scale.max_correction);
+    s.Read("min_run_age_s", c.stride_scale.min_run_age_s);
+    s.Read("max_gap_s", c.stride_scale.max_gap_s);
+    s.Finish();
+  }
   if (fusion.Has("virtual_imu")) {
     YamlMap v = fusion.Child("virtual_imu");
     v.Read("on_demand", c.virtual_imu.on_demand);
@@ -73,7 +86,8 @@ VinsFusion::VinsFusion(const FusionConfig& cfg, StrideVelocityTrack track)
     : cfg_(cfg),
       track_(std::move(track)),
       switch_(cfg.activation),
-      constraint_(cfg.constraint, &track_) {}
+      constraint_(cfg.constraint, &track_),
+      scale_(cfg.stride_scale) {}
 
 bool VinsFusion::Linearize(const lins::NavState& x, const lins::DegeneracyResult& degeneracy,
                            lins::LinearizedMeasurement& out) {
@@ -88,12 +102,22 @@ bool VinsFusion::Linearize(const lins::NavState& x, const lins::DegeneracyResult
     rec.trigger = switch_.last_trigger();
     log_.push_back(rec);
     if (source_) source_(x.t, rec.active, track_);
+    scale_.Update(track_, x.t - cfg_.constraint.latency_s);  // the strides final by now
+    log_.back().speed_scale = scale_.scale();
+    constraint_.SetSpeedScale(scale_.scale());
     constraint_.BeginScan(rec.active);
   }
   const bool used = constraint_.Linearize(x, degeneracy, out);
   log_.back().rows = constraint_.used_rows();
   log_.back().speed = used ? constraint_.last_speed() : 0.0;
   return used;
+}
+
+void VinsFusion::Commit(const lins::NavState& x_post) {
+  // Held by the LiDAR alone: the switch saw no trigger and VINS is off (no rows this scan).
+  const bool good = !log_.empty() && std::abs(log_.back().t - x_post.t) < 1e-9 &&
+                    log_.back().trigger == Trigger::kNone && !log_.back().active;
+  scale_.AddPose(x_post.t, x_post.p_w, good);
 }
 
 const FusionScanLog* VinsFusion::Find(double t) const {

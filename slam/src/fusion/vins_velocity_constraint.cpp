@@ -71,6 +71,7 @@ bool VinsVelocityConstraint::Linearize(const lins::NavState& x,
   double speed = 0, v_z = 0;
   if (!track_->Query(x.t - cfg_.latency_s, cfg_.max_stride_age_s, cfg_.max_stride_s, speed, v_z,
                      cfg_.window_s)) return false;
+  speed *= speed_scale_;
   Eigen::Matrix3Xd U = DegenerateSubspace(degeneracy, cfg_.subspace_ratio, cfg_.max_lidar_information);
   if (U.cols() == 0) return false;
   Eigen::Vector3d h_w = x.R_w_b.col(0);

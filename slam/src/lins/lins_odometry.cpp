@@ -523,6 +523,7 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
     if (it != imu_.begin()) imu_.erase(imu_.begin(), it - 1);
     res.edge_features = static_cast<int>(f.edge_b.size());
     res.planar_features = static_cast<int>(f.planar_b.size());
+    if (external_) external_->Commit(x_);
     res.has_pose = true;
     res.updated = true;
     res.keyframe = true;
@@ -574,6 +575,7 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
     }
   }
   res.ms_map = ms_since(tp);
+  if (external_ && status_ != LinsStatus::kFailed) external_->Commit(x_);
   res.has_pose = status_ != LinsStatus::kFailed;
   res.state = x_;
   res.status = status_;

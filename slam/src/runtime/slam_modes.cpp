@@ -15,7 +15,8 @@ FusionMode SetupFusionMode(const std::string& mode, const FusionModeInputs& in) 
   VINS_CHECK(in.recording != nullptr, "recording required");
   YamlMap root = YamlMap::LoadFile(in.slam_config);
   YamlMap fsec = root.Child("fusion");
-  const fusion::FusionConfig fcfg = fusion::ParseFusionConfig(fsec);
+  fusion::FusionConfig fcfg = fusion::ParseFusionConfig(fsec);
+  if (mode == "lins+foot" && fcfg.stride_scale.virtual_foot_only) fcfg.stride_scale.enabled = false;
   if (fcfg.vins_config.empty()) throw InputError(in.slam_config, "fusion.vins_config", "required for mode " + mode);
   const std::string vins_cfg_path =
       mode == "lins+vins" && !fcfg.virtual_vins_config.empty() ? fcfg.virtual_vins_config : fcfg.vins_config;

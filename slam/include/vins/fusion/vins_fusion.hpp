@@ -10,6 +10,7 @@
 
 #include "vins/common/yaml_reader.hpp"
 #include "vins/fusion/fusion_switch.hpp"
+#include "vins/fusion/stride_scale.hpp"
 #include "vins/fusion/vins_velocity_constraint.hpp"
 
 namespace vins::fusion {
@@ -33,6 +34,7 @@ struct FusionConfig {
   SwitchConfig activation;
   VirtualImuCompute virtual_imu;
   VelocityConstraintConfig constraint;
+  StrideScaleConfig stride_scale;
   std::string vins_config;        ///< VINS (foot navigator) config file, relative to this file
   std::string virtual_vins_config;  ///< VINS config for the virtual foot (default: vins_config)
   std::string foot_sync_config;   ///< dataset config whose `sync` section syncs the real foot
@@ -50,6 +52,7 @@ struct FusionScanLog {
   Trigger trigger = Trigger::kNone;
   int rows = 0;          ///< constraint rows in the final iteration (0: VINS not applied)
   double speed = 0;      ///< [m/s] stride speed used
+  double speed_scale = 1;  ///< the stride-speed calibration's factor (stride_scale.hpp)
 };
 
 class VinsFusion : public lins::ExternalConstraint {
@@ -57,6 +60,8 @@ class VinsFusion : public lins::ExternalConstraint {
   VinsFusion(const FusionConfig& cfg, StrideVelocityTrack track);
   bool Linearize(const lins::NavState& x, const lins::DegeneracyResult& degeneracy,
                  lins::LinearizedMeasurement& out) override;
+  /// Feeds the stride-speed calibration with the posterior of a scan the LiDAR held alone.
+  void Commit(const lins::NavState& x_post) override;
   const std::vector<FusionScanLog>& log() const { return log_; }
   /// The record of the scan whose state time is t (nullptr if that scan never reached VINS).
   const FusionScanLog* Find(double t) const;
@@ -72,6 +77,7 @@ class VinsFusion : public lins::ExternalConstraint {
   StrideVelocityTrack track_;
   FusionSwitch switch_;
   VinsVelocityConstraint constraint_;
+  StrideScaleCalibration scale_;
   std::vector<FusionScanLog> log_;
   StrideSource source_;
 };

@@ -60,6 +60,7 @@ class StrideVelocityTrack {
   bool Query(double t, double max_age_s, double max_stride_s, double& speed_xy, double& v_z,
              double window_s = 0.0) const;
   std::size_t size() const { return strides_.size(); }
+  const std::vector<ins::StrideResult>& strides() const { return strides_; }  ///< by t_end
   /// On-demand VINS (runtime/on_demand_virtual_foot.hpp): the strides that end after t_from
   /// are replaced by `strides` (a stretch from t_from recomputed with more data).
   void ReplaceFrom(double t_from, std::vector<ins::StrideResult> strides);
@@ -73,6 +74,8 @@ class VinsVelocityConstraint : public lins::ExternalConstraint {
   VinsVelocityConstraint(const VelocityConstraintConfig& cfg, const StrideVelocityTrack* track);
   /// The switch decides per scan (BeginScan) whether Linearize contributes.
   void BeginScan(bool active) { active_ = active; used_rows_ = 0; }
+  /// Factor on the stride speed (stride_scale.hpp's calibration; 1: as measured).
+  void SetSpeedScale(double k) { speed_scale_ = k; }
   bool Linearize(const lins::NavState& x, const lins::DegeneracyResult& degeneracy,
                  lins::LinearizedMeasurement& out) override;
   int used_rows() const { return used_rows_; }
@@ -84,6 +87,7 @@ class VinsVelocityConstraint : public lins::ExternalConstraint {
   bool active_ = false;
   int used_rows_ = 0;
   double last_speed_ = 0;
+  double speed_scale_ = 1.0;
 };
 
 }  // namespace vins::fusion

@@ -128,6 +128,9 @@ class ExternalConstraint {
   virtual ~ExternalConstraint() = default;
   virtual bool Linearize(const NavState& x, const DegeneracyResult& degeneracy,
                          LinearizedMeasurement& out) = 0;
+  /// The state after each scan (update, gravity release and loop closure done), once the
+  /// filter is initialized.
+  virtual void Commit(const NavState& /*x_post*/) {}
 };
 
 enum class LinsStatus { kInitializing, kTracking, kFailed };
