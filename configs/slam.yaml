@@ -109,7 +109,9 @@ fusion:
     max_gap_s: 1.0                   # [s] a longer gap between strides starts a new VINS run
   virtual_imu:                       # lins+vins: when the virtual foot IMU and its VINS are computed
     on_demand: true                  # only while the switch is on (false: whole torso stream up front)
-    warmup_s: 6                      # [s] torso history synthesized when it switches on (> latency + window)
+    warmup_s: 12                     # [s] torso history synthesized when it switches on: latency + window (3.75 s)
+                                     # + a young VINS run's short first strides (~6 s, stride_scale.min_run_age_s).
+                                     # 6 -> 12: campus better on all three seeds' maps, corridor and court the same
     chunk_s: 0.5                     # [s] extension step
     idle_off_s: 10                   # [s] kept running after the switch went off (quick re-triggers stay warm)
     horizon_s: 60                    # [s] VINS rerun span per extension: bounded cost. Measured, default-seed
