@@ -132,6 +132,10 @@ fusion:
     max_stride_age_s: 2.0            # [s] newest usable stride at most this old (after the latency)
     window_s: 2.0                    # [s] strides ending within this window: distance / time
     max_stride_s: 3.0
+    merge_below_m: 0                 # [m] a "stride" shorter than this is a split stance, merged into the next (0: off).
+                                     # Virtual foot, seed-1 campus: 79 of 332 strides split (real foot 14 of 860).
+                                     # 0.1 measured (README "Fusion", item 3): horizontal campus error better on two
+                                     # seeds of three, the bars' mean error worse on one (its vertical); off
     huber_k: 0                       # Huber IRLS weight beyond k sigma (0: off). k = 3 cost the court
                                      # most of its correction (lins+foot ATE 3.5 -> 17.7 m): a large
                                      # residual there is LINS drifting, not a bad stride

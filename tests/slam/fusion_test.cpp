@@ -188,6 +188,45 @@ TEST(StrideVelocityTrack, WindowAveragesDistanceOverTimeNotPerStrideSpeeds) {
   EXPECT_NEAR(s, 0.6 / 0.6, 1e-9);  // 0.6 m per 0.6 s, whatever the split
 }
 
+TEST(StrideVelocityTrack, MergesAStanceTheDetectorSplit) {
+  // The virtual foot's detector pattern (seed-1 campus): a split stance gives a 0.35 s "stride"
+  // of 0.02 m, then a swing-only one of 0.16 s carrying the rest, 0.40 m. True speed 0.42/0.51.
+  std::vector<ins::StrideResult> v;
+  double t = 0;
+  for (int i = 0; i < 12; ++i) {
+    for (const auto& [dur, dist] : {std::pair<double, double>{0.35, 0.02}, {0.16, 0.40}}) {
+      ins::StrideResult r;
+      r.t_begin = t;
+      t += dur;
+      r.t_end = t;
+      r.duration_s = dur;
+      r.displacement_w = Eigen::Vector3d(0, dist, 0);
+      v.push_back(r);
+    }
+  }
+  const double truth = 0.42 / 0.51;
+  // A window that starts between a stance half and its swing half (0.94 s: stride 2's halves
+  // end at 0.86 and 1.02 s) holds that swing alone: 0.40 m in 0.16 s on top of 4 whole strides.
+  const double t_q = 6 * 0.51 + 0.01, window = t_q - (2 * 0.51 - 0.08);
+  StrideVelocityTrack split(v);
+  double s = 0, vz = 0;
+  ASSERT_TRUE(split.Query(t_q, 2.0, 3.0, s, vz, window));
+  EXPECT_GT(s, 1.1 * truth) << "unmerged, the window's edge cuts a stride in two";
+  StrideVelocityTrack merged(v);
+  merged.MergeSplitStrides(0.1, 3.0);
+  EXPECT_EQ(merged.size(), 12u);
+  EXPECT_NEAR(merged.strides().front().duration_s, 0.51, 1e-12);
+  EXPECT_NEAR(merged.strides().front().t_begin, 0.0, 1e-12);
+  ASSERT_TRUE(merged.Query(t_q, 2.0, 3.0, s, vz, window));
+  EXPECT_NEAR(s, truth, 1e-9);
+  // Strides put in later (on demand) are merged too, and a lone short tail waits for its swing.
+  StrideVelocityTrack od(std::vector<ins::StrideResult>(v.begin(), v.begin() + 21));
+  od.MergeSplitStrides(0.1, 3.0);
+  EXPECT_EQ(od.size(), 11u);  // 10 merged, the 21st (a stance half) alone
+  od.ReplaceFrom(v[20].t_begin, std::vector<ins::StrideResult>(v.begin() + 20, v.end()));
+  EXPECT_EQ(od.size(), 12u);
+}
+
 TEST(VinsVelocityConstraint, ActsOnlyAlongTheDegenerateDirectionWithACorrectJacobian) {
   StrideVelocityTrack track(Strides(1.2, 0.5, 20));
   VelocityConstraintConfig cfg;

@@ -45,6 +45,7 @@ FusionConfig ParseFusionConfig(YamlMap& fusion) {
   k.Read("max_stride_s", c.constraint.max_stride_s);
   k.Read("huber_k", c.constraint.huber_k);
   k.Read("heading_jacobian", c.constraint.heading_jacobian);
+  k.Read("merge_below_m", c.constraint.merge_below_m);
   k.Finish();
   if (fusion.Has("stride_scale")) {
     YamlMap s = fusion.Child("stride_scale");
@@ -87,7 +88,9 @@ VinsFusion::VinsFusion(const FusionConfig& cfg, StrideVelocityTrack track)
       track_(std::move(track)),
       switch_(cfg.activation),
       constraint_(cfg.constraint, &track_),
-      scale_(cfg.stride_scale) {}
+      scale_(cfg.stride_scale) {
+  track_.MergeSplitStrides(cfg.constraint.merge_below_m, cfg.constraint.max_stride_s);
+}
 
 bool VinsFusion::Linearize(const lins::NavState& x, const lins::DegeneracyResult& degeneracy,
                            lins::LinearizedMeasurement& out) {

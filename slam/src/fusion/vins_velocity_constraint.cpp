@@ -18,6 +18,7 @@ std::string VelocityConstraintConfig::Validate() const {
   if (!(max_stride_s > 0)) return "fusion.max_stride_s must be > 0";
   if (!(max_lidar_information >= 0)) return "fusion.max_lidar_information must be >= 0 (0: off)";
   if (!(huber_k >= 0)) return "fusion.huber_k must be >= 0 (0: off)";
+  if (!(merge_below_m >= 0)) return "fusion.merge_below_m must be >= 0 (0: off)";
   return "";
 }
 
@@ -35,6 +36,37 @@ void StrideVelocityTrack::ReplaceFrom(double t_from, std::vector<ins::StrideResu
                   std::make_move_iterator(strides.end()));
   std::sort(strides_.begin(), strides_.end(),
             [](const auto& a, const auto& b) { return a.t_end < b.t_end; });
+  Merge();
+}
+
+void StrideVelocityTrack::MergeSplitStrides(double min_m, double max_stride_s) {
+  merge_below_m_ = min_m;
+  merge_max_stride_s_ = max_stride_s;
+  Merge();
+}
+
+void StrideVelocityTrack::Merge() {
+  if (!(merge_below_m_ > 0) || strides_.size() < 2) return;
+  std::vector<ins::StrideResult> out;
+  out.reserve(strides_.size());
+  for (std::size_t i = 0; i < strides_.size(); ++i) {
+    ins::StrideResult s = strides_[i];
+    // Absorb the split-off short strides before s that end where the next one starts.
+    while (!out.empty()) {
+      const ins::StrideResult& p = out.back();
+      const bool split = p.displacement_w.head<2>().norm() < merge_below_m_ && p.duration_s > 0 &&
+                         p.duration_s <= merge_max_stride_s_ && std::abs(p.t_end - s.t_begin) < 1e-6;
+      if (!split) break;
+      s.begin = p.begin;
+      s.t_begin = p.t_begin;
+      s.duration_s += p.duration_s;
+      s.displacement_w += p.displacement_w;
+      s.heading_change_rad = std::remainder(s.heading_change_rad + p.heading_change_rad, 2.0 * M_PI);
+      out.pop_back();
+    }
+    out.push_back(s);
+  }
+  strides_ = std::move(out);
 }
 
 bool StrideVelocityTrack::Query(double t, double max_age_s, double max_stride_s,

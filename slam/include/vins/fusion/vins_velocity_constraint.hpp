@@ -35,6 +35,9 @@ struct VelocityConstraintConfig {
   double max_stride_age_s = 2.0;   ///< [s] a stride older than this (after the latency) is not used
   double window_s = 2.0;           ///< [s] strides ending within this window are averaged
   double max_stride_s = 3.0;       ///< [s] longer "strides" (standing still) are skipped
+  /// [m] a "stride" shorter than this is a stance the detector split in two (a short non-stance
+  /// blip mid-stance): it is merged into the stride that follows it (0: off). StrideVelocityTrack.
+  double merge_below_m = 0.0;
   /// Huber robust weighting of each row (0: off): a residual beyond huber_k standard deviations
   /// gets its variance scaled by |r| / (huber_k sigma), i.e. the Huber loss's IRLS weight, so a
   /// bogus stride (missed stance, virtual-IMU glitch) pulls LINS linearly, not quadratically.
@@ -64,9 +67,17 @@ class StrideVelocityTrack {
   /// On-demand VINS (runtime/on_demand_virtual_foot.hpp): the strides that end after t_from
   /// are replaced by `strides` (a stretch from t_from recomputed with more data).
   void ReplaceFrom(double t_from, std::vector<ins::StrideResult> strides);
+  /// Merges every stride shorter than min_m (|d_xy|, at most max_stride_s long) into the one
+  /// that starts where it ends, now and after each ReplaceFrom (0: off). A split stance makes a
+  /// near-zero "stride" and a swing-only one (seed-1 campus, virtual foot: 0.35 s / 0.02 m, then
+  /// 0.16 s / 0.41 m); a window that holds only one of the two is off by up to 0.4 m over 2 s.
+  void MergeSplitStrides(double min_m, double max_stride_s);
 
  private:
+  void Merge();
   std::vector<ins::StrideResult> strides_;
+  double merge_below_m_ = 0.0;
+  double merge_max_stride_s_ = 0.0;
 };
 
 class VinsVelocityConstraint : public lins::ExternalConstraint {
