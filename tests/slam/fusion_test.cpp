@@ -167,22 +167,29 @@ TEST(StrideVelocityTrack, ReplaceFromSwapsOnlyTheRecomputedSegment) {
   EXPECT_NEAR(s, 2.0, 1e-12);
 }
 
-TEST(StrideVelocityTrack, WindowAveragesDistanceOverTimeNotPerStrideSpeeds) {
-  // A detector that splits every stride into a slow long piece and a fast short piece.
+// n strides, each reported by the detector as consecutive pieces {duration [s], distance [m]}
+// along `axis_w`.
+std::vector<ins::StrideResult> SplitStrides(int n, const std::vector<std::pair<double, double>>& pieces,
+                                            const Eigen::Vector3d& axis_w) {
   std::vector<ins::StrideResult> v;
   double t = 0;
-  for (int i = 0; i < 10; ++i) {
-    for (const auto& [dur, dist] : {std::pair<double, double>{0.45, 0.30}, {0.15, 0.30}}) {
+  for (int i = 0; i < n; ++i) {
+    for (const auto& [dur, dist] : pieces) {
       ins::StrideResult r;
       r.t_begin = t;
       t += dur;
       r.t_end = t;
       r.duration_s = dur;
-      r.displacement_w = Eigen::Vector3d(dist, 0, 0);
+      r.displacement_w = dist * axis_w;
       v.push_back(r);
     }
   }
-  StrideVelocityTrack track(v);
+  return v;
+}
+
+TEST(StrideVelocityTrack, WindowAveragesDistanceOverTimeNotPerStrideSpeeds) {
+  // A detector that splits every stride into a slow long piece and a fast short piece.
+  StrideVelocityTrack track(SplitStrides(10, {{0.45, 0.30}, {0.15, 0.30}}, Eigen::Vector3d::UnitX()));
   double s = 0, vz = 0;
   ASSERT_TRUE(track.Query(4.8, 2.0, 3.0, s, vz, 1.2));
   EXPECT_NEAR(s, 0.6 / 0.6, 1e-9);  // 0.6 m per 0.6 s, whatever the split
@@ -191,19 +198,8 @@ TEST(StrideVelocityTrack, WindowAveragesDistanceOverTimeNotPerStrideSpeeds) {
 TEST(StrideVelocityTrack, MergesAStanceTheDetectorSplit) {
   // The virtual foot's detector pattern (seed-1 campus): a split stance gives a 0.35 s "stride"
   // of 0.02 m, then a swing-only one of 0.16 s carrying the rest, 0.40 m. True speed 0.42/0.51.
-  std::vector<ins::StrideResult> v;
-  double t = 0;
-  for (int i = 0; i < 12; ++i) {
-    for (const auto& [dur, dist] : {std::pair<double, double>{0.35, 0.02}, {0.16, 0.40}}) {
-      ins::StrideResult r;
-      r.t_begin = t;
-      t += dur;
-      r.t_end = t;
-      r.duration_s = dur;
-      r.displacement_w = Eigen::Vector3d(0, dist, 0);
-      v.push_back(r);
-    }
-  }
+  const std::vector<ins::StrideResult> v =
+      SplitStrides(12, {{0.35, 0.02}, {0.16, 0.40}}, Eigen::Vector3d::UnitY());
   const double truth = 0.42 / 0.51;
   // A window that starts between a stance half and its swing half (0.94 s: stride 2's halves
   // end at 0.86 and 1.02 s) holds that swing alone: 0.40 m in 0.16 s on top of 4 whole strides.
