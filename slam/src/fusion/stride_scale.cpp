@@ -36,7 +36,7 @@ bool StrideScaleCalibration::Chord(double t_begin, double t_end, double& d_xy) c
   };
   auto ib = after(t_begin), ie = after(t_end);
   if (ib == poses_.begin()) ib = poses_.begin() + 1;  // t_begin == front().t
-  for (auto it = ib - 1; it <= ie && it != poses_.end(); ++it)
+  for (auto it = ib - 1; it <= ie; ++it)  // ie is inside: t_end <= the newest pose's time
     if (!it->good) return false;
   auto at = [&](std::deque<Pose>::const_iterator hi, double t) -> Eigen::Vector3d {
     if (hi == poses_.begin()) return hi->p_w;
@@ -50,8 +50,13 @@ bool StrideScaleCalibration::Chord(double t_begin, double t_end, double& d_xy) c
 
 void StrideScaleCalibration::Update(const StrideVelocityTrack& track, double t_final) {
   if (!cfg_.enabled) return;
-  for (const ins::StrideResult& s : track.strides()) {
-    if (s.t_end <= last_t_end_ || s.t_end > t_final) continue;
+  // The track is sorted by t_end: start after the last stride taken, stop at the first not final.
+  const std::vector<ins::StrideResult>& all = track.strides();
+  auto it = std::upper_bound(all.begin(), all.end(), last_t_end_,
+                             [](double t, const ins::StrideResult& s) { return t < s.t_end; });
+  bool changed = false;
+  for (; it != all.end() && it->t_end <= t_final; ++it) {
+    const ins::StrideResult& s = *it;
     last_t_end_ = s.t_end;
     const double t_begin = s.t_end - s.duration_s;
     if (t_begin - prev_t_end_ > cfg_.max_gap_s) run_start_ = t_begin;  // a new VINS run
@@ -60,19 +65,17 @@ void StrideScaleCalibration::Update(const StrideVelocityTrack& track, double t_f
     const double d_vins = s.displacement_w.head<2>().norm();
     double d_lins = 0;
     if (s.duration_s <= 0 || d_vins < 0.05) continue;  // standing: nothing to scale
-    if (!Chord(s.t_end - s.duration_s, s.t_end, d_lins)) continue;
+    if (!Chord(t_begin, s.t_end, d_lins)) continue;
     pairs_.push_back({d_lins, d_vins});
-    sum_lins_ += d_lins;
     sum_vins_ += d_vins;
     while (pairs_.size() > 1 && sum_vins_ - pairs_.front().d_vins >= cfg_.window_m) {
-      sum_lins_ -= pairs_.front().d_lins;
       sum_vins_ -= pairs_.front().d_vins;
       pairs_.pop_front();
     }
+    changed = true;
   }
-  if (sum_vins_ >= cfg_.min_distance_m) {
-    // The median ratio: a stride the detector cut short (a 0.14 s "stride" carrying a whole
-    // stride's displacement, seen on the seed-1 campus) must not move k.
+  if (changed && sum_vins_ >= cfg_.min_distance_m) {
+    // The median ratio (header): a split stance's swing half must not move k.
     std::vector<double> r;
     r.reserve(pairs_.size());
     for (const Pair& p : pairs_) r.push_back(p.d_lins / p.d_vins);

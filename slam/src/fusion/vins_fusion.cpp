@@ -21,7 +21,7 @@ std::string FusionConfig::Validate() const {
   if (!e.empty()) return e;
   e = constraint.Validate();
   if (!e.empty()) return e;
-  return stride_scale.enabled ? stride_scale.Validate() : std::string();
+  return stride_scale.Validate();  // also when off: a bad value is named, not kept for later
 }
 
 FusionConfig ParseFusionConfig(YamlMap& fusion) {

@@ -4,9 +4,11 @@
 // and speed; seed-1 campus: the stride speed 5 % below the truth's). Where LINS is well
 // constrained its displacement over a stride is far better than the stride's, so the strides
 // that start and end inside such a stretch calibrate the others:
-//   k = sum_i |p_w(t_end,i) - p_w(t_begin,i)|_xy / sum_i |d_xy,i|
+//   k = median_i |p_w(t_end,i) - p_w(t_begin,i)|_xy / |d_xy,i|
 // over the most recent `window_m` of calibrated stride length, used once `min_distance_m` of it
-// has been seen, clamped to 1 +- max_correction. p_w: LINS's posterior positions per scan,
+// has been seen, clamped to 1 +- max_correction. The median, not a ratio of sums: the swing half
+// of a split stance (VelocityConstraintConfig::merge_below_m) carries a whole stride's length in
+// 0.14-0.16 s, so its ratio is ~0.3. p_w: LINS's posterior positions per scan,
 // linearly interpolated to the stride's stance onsets (chords on both sides, so the torso's sway
 // within a stride cancels). A scene that is degenerate from the start never calibrates: k = 1.
 #include <Eigen/Core>
@@ -56,13 +58,13 @@ class StrideScaleCalibration {
   struct Pair {
     double d_lins, d_vins;
   };
-  /// LINS's horizontal position at t, false unless t lies inside the history and every scan
-  /// from the one before t_begin to the one after t_end was LiDAR-good.
+  /// LINS's horizontal displacement from t_begin to t_end; false unless both lie inside the
+  /// history and every scan from the one before t_begin to the one after t_end was LiDAR-good.
   bool Chord(double t_begin, double t_end, double& d_xy) const;
   StrideScaleConfig cfg_;
   std::deque<Pose> poses_;
   std::deque<Pair> pairs_;
-  double sum_lins_ = 0, sum_vins_ = 0;
+  double sum_vins_ = 0;            ///< stride length in pairs_ (the window and min_distance_m)
   double last_t_end_ = -1e300;
   double run_start_ = -1e300;      ///< first stance onset of the current VINS run
   double prev_t_end_ = -1e300;     ///< end of the previous stride seen
