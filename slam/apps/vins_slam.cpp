@@ -234,6 +234,14 @@ int main(int argc, char** argv) {
     vins::WriteTextFileAtomic(out_dir + "/scans.csv", csv.str());
     if (!fusion_mode.strides.gait_timeline_csv.empty())  // lins+vins: the gait the runtime classified
       vins::WriteTextFileAtomic(out_dir + "/gaits.csv", fusion_mode.strides.gait_timeline_csv);
+    if (fusion_mode.fusion) {  // the strides the constraint had at the end (README "Fusion")
+      std::ostringstream st;
+      st << "t_begin,t_end,duration_s,d_x,d_y,d_z\n" << std::setprecision(9);
+      for (const auto& s : fusion_mode.fusion->track().strides())
+        st << s.t_begin << ',' << s.t_end << ',' << s.duration_s << ',' << s.displacement_w.x() << ','
+           << s.displacement_w.y() << ',' << s.displacement_w.z() << '\n';
+      vins::WriteTextFileAtomic(out_dir + "/strides.csv", st.str());
+    }
     std::vector<Eigen::Vector3f> map = lins.GlobalMap();
     const Eigen::Isometry3f T_f = T_w_est.cast<float>();
     for (auto& p : map) p = T_f * p;

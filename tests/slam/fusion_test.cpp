@@ -258,6 +258,51 @@ TEST(VinsVelocityConstraint, ActsOnlyAlongTheDegenerateDirectionWithACorrectJaco
   }
 }
 
+TEST(VinsFusion, SwitchesOnOnlyBelowTheActivationCapAndKeepsTheConstraintCapOnceOn) {
+  // activation.max_lidar_information 20, constraint's 83: a weak direction with lambda 50 is
+  // flagged (eq. 2) and walked along, but the LiDAR still holds it, so VINS stays off; at
+  // lambda 10 it switches on, and once on, a scan at lambda 50 still gets its row.
+  FusionConfig cfg;
+  cfg.activation.on_scans = 2;
+  cfg.activation.off_scans = 3;
+  cfg.activation.max_lidar_information = 20;
+  cfg.constraint.max_lidar_information = 83;
+  cfg.constraint.subspace_ratio = 0.15;
+  ASSERT_EQ(cfg.Validate(), "");
+  VinsFusion f(cfg, StrideVelocityTrack(Strides(1.0, 0.5, 40)));
+  lins::NavState x;
+  x.R_w_b.setIdentity();
+  x.v_w = Eigen::Vector3d(1.0, 0, 0);
+  auto place = [](double lambda) {
+    auto d = CorridorDegeneracy(Eigen::Vector3d::UnitX());
+    d.eig_F[0] = lambda;
+    return d;
+  };
+  lins::LinearizedMeasurement m;
+  double t = 5.0;
+  for (int i = 0; i < 5; ++i, t += 0.1) {
+    x.t = t;
+    EXPECT_FALSE(f.Linearize(x, place(50), m)) << "scan " << i;
+    EXPECT_FALSE(f.log().back().active);
+  }
+  x.t = t;
+  EXPECT_FALSE(f.Linearize(x, place(10), m));  // the first trigger: on_scans 2
+  t += 0.1;
+  x.t = t;
+  EXPECT_TRUE(f.Linearize(x, place(10), m));
+  EXPECT_TRUE(f.log().back().active);
+  t += 0.1;
+  x.t = t;
+  EXPECT_TRUE(f.Linearize(x, place(50), m)) << "once on, the constraint's cap (83) decides the rows";
+  EXPECT_EQ(f.log().back().rows, 1);
+}
+
+TEST(SwitchConfig, NegativeActivationCapIsRejected) {
+  SwitchConfig c;
+  c.max_lidar_information = -1;
+  EXPECT_NE(c.Validate().find("activation.max_lidar_information"), std::string::npos);
+}
+
 TEST(VinsVelocityConstraint, AnInformationUpdateFixesTheDegenerateVelocityOnly) {
   // Prior: velocity poorly known along x (degenerate), well known along y.
   StrideVelocityTrack track(Strides(1.0, 0.5, 20));

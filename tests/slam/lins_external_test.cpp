@@ -53,5 +53,47 @@ TEST(LinsExternal, VelocityAlongTheDegenerateDirectionFixesTheCorridor) {
   EXPECT_GT(used, 200);
 }
 
+/// An external constraint that is installed but never constrains a scan (VINS switched off).
+class NeverConstrains : public ExternalConstraint {
+ public:
+  bool Linearize(const NavState&, const DegeneracyResult&, LinearizedMeasurement&) override {
+    ++calls;
+    return false;
+  }
+  int calls = 0;
+};
+
+TEST(LinsExternal, AnExternalConstraintThatGivesNoRowsLeavesLinsAsAlone) {
+  // The fusion modes hand the weak directions to VINS (external_ratio, _max_information).
+  // While VINS gives no rows, LINS must run exactly as alone (seed 000 §2): the LiDAR keeps
+  // those directions. Before the fix they were dropped whenever the constraint was installed,
+  // and the IMU alone held them (seed-3 campus lins+vins: apart from LINS alone from 47.6 s, with
+  // VINS off, 0.44 m by 300 s).
+  LinsConfig cfg = LoadLinsConfig(testing::SourceFile("configs/slam.yaml"));
+  cfg.degeneracy.remap = true;
+  cfg.degeneracy.external_ratio = 0.15;  // as configs/slam.yaml's fusion.constraint
+  cfg.degeneracy.external_max_information = 83;
+  const std::string scen = testing::SourceFile("configs/sim/corridor_short.yaml");
+  const testing::Run alone = testing::SimulateAndRun(scen, cfg);
+  NeverConstrains* ext = nullptr;
+  const testing::Run with = testing::SimulateAndRun(scen, cfg, [&](const lidar_sim::ScenarioConfig&) {
+    auto c = std::make_unique<NeverConstrains>();
+    ext = c.get();
+    return c;
+  });
+  ASSERT_NE(alone.status, LinsStatus::kFailed) << alone.failure;
+  ASSERT_EQ(alone.results.size(), with.results.size());
+  ASSERT_NE(ext, nullptr);
+  EXPECT_GT(ext->calls, 100);
+  int degenerate = 0;
+  double max_diff_m = 0;
+  for (std::size_t i = 0; i < alone.results.size(); ++i) {
+    degenerate += alone.results[i].degeneracy.degenerate;
+    max_diff_m = std::max(max_diff_m, (alone.results[i].state.p_w - with.results[i].state.p_w).norm());
+  }
+  EXPECT_GT(degenerate, 50) << "the corridor must exercise the external directions";
+  EXPECT_EQ(max_diff_m, 0.0);
+}
+
 }  // namespace
 }  // namespace vins::lins

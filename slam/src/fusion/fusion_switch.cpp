@@ -11,6 +11,9 @@ std::string SwitchConfig::Validate() const {
   if (!(min_speed_mps >= 0)) return "fusion.min_speed_mps must be >= 0";
   if (on_scans < 1) return "fusion.on_scans must be >= 1, got " + std::to_string(on_scans);
   if (off_scans < 1) return "fusion.off_scans must be >= 1, got " + std::to_string(off_scans);
+  if (!(max_lidar_information >= 0))
+    return "fusion.activation.max_lidar_information must be >= 0 (0: the constraint's), got " +
+           std::to_string(max_lidar_information);
   return "";
 }
 

@@ -33,6 +33,7 @@ FusionConfig ParseFusionConfig(YamlMap& fusion) {
   a.Read("multi_direction_always", c.activation.multi_direction_always);
   a.Read("on_scans", c.activation.on_scans);
   a.Read("off_scans", c.activation.off_scans);
+  a.Read("max_lidar_information", c.activation.max_lidar_information);
   a.Finish();
   YamlMap k = fusion.Child("constraint");
   k.Read("subspace_ratio", c.constraint.subspace_ratio);
@@ -92,13 +93,19 @@ VinsFusion::VinsFusion(const FusionConfig& cfg, StrideVelocityTrack track)
   track_.MergeSplitStrides(cfg.constraint.merge_below_m, cfg.constraint.max_stride_s);
 }
 
+double VinsFusion::TriggerInformationCap() const {
+  const double a = cfg_.activation.max_lidar_information, k = cfg_.constraint.max_lidar_information;
+  if (a <= 0) return k;
+  return k <= 0 ? a : std::min(a, k);
+}
+
 bool VinsFusion::Linearize(const lins::NavState& x, const lins::DegeneracyResult& degeneracy,
                            lins::LinearizedMeasurement& out) {
   // A new scan: its state time differs from the last record's. Decide once per scan.
   if (log_.empty() || std::abs(log_.back().t - x.t) > 1e-9) {
     const int dims =
         static_cast<int>(DegenerateSubspace(degeneracy, cfg_.constraint.subspace_ratio,
-                                            cfg_.constraint.max_lidar_information).cols());
+                                            TriggerInformationCap()).cols());
     FusionScanLog rec;
     rec.t = x.t;
     rec.active = switch_.Update(degeneracy, dims, x.v_w);

@@ -332,21 +332,34 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
       x_ = x_prior;  // IMU-only for this scan
       return;
     }
+    // The external constraint (VINS) first: whether it gives rows this scan decides whether
+    // its directions are taken from the LiDAR (below).
+    LinearizedMeasurement m;
+    const bool external_rows =
+        external_ && external_->Linearize(x, res.degeneracy, m) && m.r.size() > 0;
+    if (external_rows)
+      VINS_CHECK(m.H.rows() == m.r.size() && m.H.cols() == kStateDim && m.R.rows() == m.r.size(),
+                 "external constraint: H must be m x 18, R m x m");
     // Solution remapping (Zhang et al., ICRA 2016): along a degenerate translation direction
     // the LiDAR information is noise; drop it there so the prior (IMU) and any external
     // constraint decide that direction alone.
     // Only directions far weaker than the flag's threshold (remap_ratio) are remapped: in a
-    // partly degenerate place the weak LiDAR information is still better than none.
+    // partly degenerate place the weak LiDAR information is still better than none. The
+    // external directions (external_ratio, external_max_information) are remapped only on a
+    // scan the external constraint actually constrains: with VINS off, LINS runs alone, as in
+    // mode `lins` (seed 000 §2: "otherwise ... the system state remains unchanged").
     const auto& dg = res.degeneracy;
     // Remapped world directions (projector).
     // Both projectors are sums of eigenvector projectors of the same F F^T, so they commute
     // and D1 + D2 - D1 D2 projects onto the union of their directions.
     Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
     if (cfg_.degeneracy.remap && dg.degenerate) {
-      const Eigen::Matrix3d D1 = WeakDirectionProjector(dg, cfg_.degeneracy.remap_ratio);
-      const Eigen::Matrix3d D2 = WeakDirectionProjector(dg, cfg_.degeneracy.external_ratio,
-                                                        cfg_.degeneracy.external_max_information);
-      D = D1 + D2 - D1 * D2;
+      D = WeakDirectionProjector(dg, cfg_.degeneracy.remap_ratio);
+      if (external_rows) {
+        const Eigen::Matrix3d D2 = WeakDirectionProjector(dg, cfg_.degeneracy.external_ratio,
+                                                          cfg_.degeneracy.external_max_information);
+        D = D + D2 - D * D2;
+      }
     }
     if (!D.isZero()) {
       Eigen::Matrix<double, 6, 6> Pr = Eigen::Matrix<double, 6, 6>::Identity();
@@ -367,22 +380,17 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
     StateCov info_ext;
     StateVec rhs_ext = StateVec::Zero();
     if (remap_update) info_ext = P_inv;
-    if (external_) {
-      LinearizedMeasurement m;
-      if (external_->Linearize(x, res.degeneracy, m) && m.r.size() > 0) {
-        VINS_CHECK(m.H.rows() == m.r.size() && m.H.cols() == kStateDim && m.R.rows() == m.r.size(),
-                   "external constraint: H must be m x 18, R m x m");
-        const Eigen::MatrixXd Rinv = m.R.ldlt().solve(Eigen::MatrixXd::Identity(m.r.size(), m.r.size()));
-        const StateCov info_m = m.H.transpose() * Rinv * m.H;
-        const StateVec rhs_m = m.H.transpose() * Rinv * (m.H * dx_j - m.r);
-        info += info_m;
-        rhs += rhs_m;
-        if (remap_update) {
-          info_ext += info_m;
-          rhs_ext += rhs_m;
-        }
-        res.external_used = true;
+    if (external_rows) {
+      const Eigen::MatrixXd Rinv = m.R.ldlt().solve(Eigen::MatrixXd::Identity(m.r.size(), m.r.size()));
+      const StateCov info_m = m.H.transpose() * Rinv * m.H;
+      const StateVec rhs_m = m.H.transpose() * Rinv * (m.H * dx_j - m.r);
+      info += info_m;
+      rhs += rhs_m;
+      if (remap_update) {
+        info_ext += info_m;
+        rhs_ext += rhs_m;
       }
+      res.external_used = true;
     }
     StateVec dx = info.ldlt().solve(rhs);
     if (remap_update) {

@@ -73,6 +73,9 @@ class VinsFusion : public lins::ExternalConstraint {
   const StrideVelocityTrack& track() const { return track_; }
 
  private:
+  /// The eigenvalue cap a weak direction must pass to trigger: the smaller of the activation's
+  /// and the constraint's (0 = no cap), so a trigger always has rows to give.
+  double TriggerInformationCap() const;
   FusionConfig cfg_;
   StrideVelocityTrack track_;
   FusionSwitch switch_;
