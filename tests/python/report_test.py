@@ -111,6 +111,8 @@ def fake_run(root, corridor_vins_rel=4.0):
     os.makedirs(os.path.join(root, "scenes", "corridor"))
     fake_recording(os.path.join(root, "scenes", "corridor", "corridor.h5"))
     write(os.path.join(root, "runs", "corridor", "lins_vins", "gaits.csv"), gaits_csv)
+    # The campus's: VINS never switched on, so the on-demand classifier never ran (header only).
+    write(os.path.join(root, "runs", "campus", "lins_vins", "gaits.csv"), "t,gait,p_walk,p_run,p_uphill,p_downhill\n")
 
 
 def run_report(run, out, *extra):
@@ -177,6 +179,8 @@ def main():
         assert "acc RMSE 0.29 m/s²" in page, "virtual-vs-real RMSE in the caption"
         assert "classified = true" in open(os.path.join(out, "summary.txt")).read()
         assert "class=\"missing\"" in page  # e.g. no dataset metrics: said, not faked
+        assert "campus: no classified windows (VINS never switched on" in page
+        assert "gait timeline of campus" not in page  # a classifier that never ran is not a missing figure
 
         # Flip: corridor relative error with VINS 6 % -> the 5 % bar fails, the third-of-LINS bar still passes.
         fake_run(run2 := os.path.join(tmp, "run2"), corridor_vins_rel=6.0)

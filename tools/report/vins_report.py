@@ -203,7 +203,7 @@ def _timeline_rows(run, kind):
             d = os.path.join(run, "scenes", name)
             h5 = sorted(f for f in os.listdir(d) if f.endswith(".h5")) if os.path.isdir(d) else []
             rec_path = os.path.join(d, h5[0]) if h5 else os.path.join(d, "sequence.h5")
-            out.append((name, load_csv(g), Recording(rec_path), {}))
+            out.append((name, load_csv(g), Recording(rec_path), {"gaits_csv": g}))
         return out
     folder = os.path.join(run, "virtual_imu", kind)
     if not os.path.isdir(folder):
@@ -218,10 +218,27 @@ def _timeline_rows(run, kind):
     return out
 
 
+def _header_only(path):
+    """True when the csv at path has its header line and nothing else."""
+    if not path:
+        return False
+    try:
+        with open(path) as f:
+            lines = [ln for ln in f.read().splitlines() if ln.strip()]
+    except OSError:
+        return False
+    return len(lines) == 1 and lines[0].startswith("t,")
+
+
 def _gait_timeline_figure(rep, rows, fname, caption, scans_for=None):
     """One lane pair (true, classified) per recording, plus VINS activity where scans_for gives it."""
     drawn = []
     for name, g, rec, _side in rows:
+        if g is None and _header_only(_side.get("gaits_csv")):
+            # On demand, the classifier runs only while VINS is on: a scene where it never
+            # switched on has a gaits.csv with its header and no windows. Not a missing figure.
+            rep.p(f"{name}: no classified windows (VINS never switched on, so the classifier never ran).")
+            continue
         if g is None or "t" not in g or "gait" not in g:
             rep.miss(f"gait timeline of {name}", "gaits.csv unreadable or without t,gait columns")
             continue
