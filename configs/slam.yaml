@@ -99,11 +99,12 @@ fusion:
     multi_direction_always: true     # >= 2 degenerate directions trigger regardless of travel
     on_scans: 2                      # hysteresis [scans]
     off_scans: 10
-    max_lidar_information: 20        # a weak direction triggers only below this lambda of F F^T (0: the constraint's
-                                     # cap). 20 is a direction with no geometry at all: the corridor's axis has
-                                     # lambda 3.5-18 (5th-95th percentile, seeds 1-3), the normals' noise. Between 20
-                                     # and 83 the LiDAR's weak information beat the virtual strides on every seed
-                                     # (README "Fusion", item 2); once on, the rows keep constraint's cap of 83
+    max_lidar_information: 20        # VINS switches on only for a weak direction below this lambda of F F^T (0: the
+                                     # constraint's cap). 20 is a direction with no geometry at all: the corridor's
+                                     # axis has lambda 3.5-18 (5th-95th percentile, seeds 1-3), the normals' noise.
+                                     # Between 20 and 83 the LiDAR's weak information beat the virtual strides on
+                                     # every campus seed (README "Fusion", item 2). Once on, staying on and the rows
+                                     # use the constraint's cap (83): hysteresis
   stride_scale:                      # the stride speed calibrated against LINS where the LiDAR holds (README
     enabled: true                    # "Fusion", item 3): k = median over strides of LINS chord / stride length.
     virtual_foot_only: true          # lins+vins only: the real foot's strides have no length error to calibrate

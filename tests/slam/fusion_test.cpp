@@ -261,7 +261,7 @@ TEST(VinsVelocityConstraint, ActsOnlyAlongTheDegenerateDirectionWithACorrectJaco
 TEST(VinsFusion, SwitchesOnOnlyBelowTheActivationCapAndKeepsTheConstraintCapOnceOn) {
   // activation.max_lidar_information 20, constraint's 83: a weak direction with lambda 50 is
   // flagged (eq. 2) and walked along, but the LiDAR still holds it, so VINS stays off; at
-  // lambda 10 it switches on, and once on, a scan at lambda 50 still gets its row.
+  // lambda 10 it switches on, and once on, a scan at lambda 50 keeps it on and gets its row.
   FusionConfig cfg;
   cfg.activation.on_scans = 2;
   cfg.activation.off_scans = 3;
@@ -295,6 +295,21 @@ TEST(VinsFusion, SwitchesOnOnlyBelowTheActivationCapAndKeepsTheConstraintCapOnce
   x.t = t;
   EXPECT_TRUE(f.Linearize(x, place(50), m)) << "once on, the constraint's cap (83) decides the rows";
   EXPECT_EQ(f.log().back().rows, 1);
+  // ... and whether it stays on: more than off_scans (3) scans at lambda 50 keep it on (in a
+  // corridor with VINS off, the LiDAR's wrong matches raise lambda and would keep it off).
+  for (int i = 0; i < 5; ++i) {
+    t += 0.1;
+    x.t = t;
+    EXPECT_TRUE(f.Linearize(x, place(50), m)) << "scan " << i;
+    EXPECT_NE(f.log().back().trigger, Trigger::kNone);
+  }
+  // Above the constraint's cap the LiDAR holds it: off after off_scans.
+  for (int i = 0; i < 3; ++i) {
+    t += 0.1;
+    x.t = t;
+    f.Linearize(x, place(100), m);
+  }
+  EXPECT_FALSE(f.log().back().active);
 }
 
 TEST(SwitchConfig, NegativeActivationCapIsRejected) {

@@ -103,9 +103,12 @@ bool VinsFusion::Linearize(const lins::NavState& x, const lins::DegeneracyResult
                            lins::LinearizedMeasurement& out) {
   // A new scan: its state time differs from the last record's. Decide once per scan.
   if (log_.empty() || std::abs(log_.back().t - x.t) > 1e-9) {
+    // Hysteresis in lambda too: switching on takes the activation's cap, staying on the
+    // constraint's. Off in a corridor, the LiDAR's wrong matches themselves raise lambda above
+    // the activation cap (seed-5 corridor: 8-10 -> 25-29), which would keep VINS off for good.
+    const double cap = switch_.active() ? cfg_.constraint.max_lidar_information : TriggerInformationCap();
     const int dims =
-        static_cast<int>(DegenerateSubspace(degeneracy, cfg_.constraint.subspace_ratio,
-                                            TriggerInformationCap()).cols());
+        static_cast<int>(DegenerateSubspace(degeneracy, cfg_.constraint.subspace_ratio, cap).cols());
     FusionScanLog rec;
     rec.t = x.t;
     rec.active = switch_.Update(degeneracy, dims, x.v_w);

@@ -73,8 +73,9 @@ class VinsFusion : public lins::ExternalConstraint {
   const StrideVelocityTrack& track() const { return track_; }
 
  private:
-  /// The eigenvalue cap a weak direction must pass to trigger: the smaller of the activation's
-  /// and the constraint's (0 = no cap), so a trigger always has rows to give.
+  /// The eigenvalue cap a weak direction must pass to switch VINS on: the smaller of the
+  /// activation's and the constraint's (0 = no cap), so a trigger always has rows to give.
+  /// While VINS is on, the constraint's cap decides (hysteresis).
   double TriggerInformationCap() const;
   FusionConfig cfg_;
   StrideVelocityTrack track_;
