@@ -6,8 +6,9 @@
 // activated". Per scan, from the degeneracy analysis (eq. 1-2) and the direction of travel:
 //   trigger_k = (degenerate_k and angle(travel_k, dir_k) < max_travel_angle)
 //               or lambda_min(F F^T)_k < min_information
-// where a degenerate direction counts only below the activation's information cap (a direction
-// with no geometry; README "Fusion", item 2), which the caller applies in `degenerate_dims`.
+// where, to switch on, a degenerate direction counts only below the activation's information cap
+// (a direction with no geometry; README "Fusion", item 2), and to stay on, below the
+// constraint's: the caller (VinsFusion) applies the cap in `degenerate_dims`.
 // with hysteresis: on after `on_scans` consecutive triggers, off after `off_scans` without.
 #include <Eigen/Core>
 #include <string>
@@ -23,8 +24,9 @@ struct SwitchConfig {
   bool multi_direction_always = true;  ///< >= 2 degenerate directions trigger regardless of travel
   int on_scans = 2;                    ///< consecutive triggering scans to switch on
   int off_scans = 10;                  ///< consecutive quiet scans to switch off
-  /// A weak direction triggers only if its eigenvalue lambda of F F^T is below this (0: the
-  /// constraint's max_lidar_information). Rows, once on, still use the constraint's cap.
+  /// While off, a weak direction triggers only if its eigenvalue lambda of F F^T is below this
+  /// (0: the constraint's max_lidar_information). Once on, the constraint's cap decides both
+  /// staying on and the rows (hysteresis; applied by VinsFusion).
   double max_lidar_information = 0.0;
   std::string Validate() const;        ///< "" when valid, else the problem naming the key
 };
