@@ -68,7 +68,7 @@ TEST(LinsExternal, AnExternalConstraintThatGivesNoRowsLeavesLinsAsAlone) {
   // While VINS gives no rows, LINS must run exactly as alone (seed 000 §2): the LiDAR keeps
   // those directions. Before the fix they were dropped whenever the constraint was installed,
   // and the IMU alone held them (seed-3 campus lins+vins: apart from LINS alone from 47.6 s, with
-  // VINS off, 0.44 m by 300 s).
+  // VINS off, 0.45 m by 300 s).
   LinsConfig cfg = LoadLinsConfig(testing::SourceFile("configs/slam.yaml"));
   cfg.degeneracy.remap = true;
   cfg.degeneracy.external_ratio = 0.15;  // as configs/slam.yaml's fusion.constraint

@@ -93,9 +93,12 @@ VinsFusion::VinsFusion(const FusionConfig& cfg, StrideVelocityTrack track)
   track_.MergeSplitStrides(cfg.constraint.merge_below_m, cfg.constraint.max_stride_s);
 }
 
-double VinsFusion::TriggerInformationCap() const {
+double VinsFusion::SwitchInformationCap() const {
+  // Hysteresis in lambda too: switching on takes the activation's cap, staying on the
+  // constraint's. Off in a corridor, the LiDAR's wrong matches themselves raise lambda above
+  // the activation cap (seed-5 corridor: 8-10 -> 25-29), which would keep VINS off for good.
   const double a = cfg_.activation.max_lidar_information, k = cfg_.constraint.max_lidar_information;
-  if (a <= 0) return k;
+  if (switch_.active() || a <= 0) return k;
   return k <= 0 ? a : std::min(a, k);
 }
 
@@ -103,12 +106,8 @@ bool VinsFusion::Linearize(const lins::NavState& x, const lins::DegeneracyResult
                            lins::LinearizedMeasurement& out) {
   // A new scan: its state time differs from the last record's. Decide once per scan.
   if (log_.empty() || std::abs(log_.back().t - x.t) > 1e-9) {
-    // Hysteresis in lambda too: switching on takes the activation's cap, staying on the
-    // constraint's. Off in a corridor, the LiDAR's wrong matches themselves raise lambda above
-    // the activation cap (seed-5 corridor: 8-10 -> 25-29), which would keep VINS off for good.
-    const double cap = switch_.active() ? cfg_.constraint.max_lidar_information : TriggerInformationCap();
-    const int dims =
-        static_cast<int>(DegenerateSubspace(degeneracy, cfg_.constraint.subspace_ratio, cap).cols());
+    const int dims = static_cast<int>(
+        DegenerateSubspace(degeneracy, cfg_.constraint.subspace_ratio, SwitchInformationCap()).cols());
     FusionScanLog rec;
     rec.t = x.t;
     rec.active = switch_.Update(degeneracy, dims, x.v_w);

@@ -73,10 +73,10 @@ class VinsFusion : public lins::ExternalConstraint {
   const StrideVelocityTrack& track() const { return track_; }
 
  private:
-  /// The eigenvalue cap a weak direction must pass to switch VINS on: the smaller of the
-  /// activation's and the constraint's (0 = no cap), so a trigger always has rows to give.
-  /// While VINS is on, the constraint's cap decides (hysteresis).
-  double TriggerInformationCap() const;
+  /// The eigenvalue cap a weak direction must pass to count for the switch. While VINS is off:
+  /// the smaller of the activation's and the constraint's (0 = no cap), so a trigger always has
+  /// rows to give; while it is on, the constraint's (hysteresis).
+  double SwitchInformationCap() const;
   FusionConfig cfg_;
   StrideVelocityTrack track_;
   FusionSwitch switch_;
