@@ -81,6 +81,11 @@ lins:
     degenerate_sigma_rel: 0.3    # along directions eq. 2 flagged during the step: 0.3 of the step
     loop_sigma_pos_m: 0.05       # [m] loop edge
     loop_sigma_yaw_deg: 0.2      # [deg]
+  levelling:                     # README "LINS" item 9: the finished run rotated so that its own gravity points down
+    enabled: true
+    window_s: 2.0                # [s] specific-force windows of gravity_levelling.hpp eq. 1
+    max_tilt_std_mrad: 1.0       # [mrad] only when the fit knows the tilt this well (a run with one heading does not)
+    min_windows: 20
   failure:
     min_correspondences: 30
     max_bad_scans: 20

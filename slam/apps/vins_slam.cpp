@@ -20,6 +20,7 @@
 #include "vins/eval/trajectory.hpp"
 #include "vins/lidar_sim/sequence.hpp"
 #include "vins/lins/lins_config_yaml.hpp"
+#include "vins/lins/gravity_levelling.hpp"
 #include "vins/lins/lins_odometry.hpp"
 #include "vins/lins/pose_graph.hpp"
 #include "vins/runtime/slam_modes.hpp"
@@ -220,6 +221,28 @@ int main(int argc, char** argv) {
           << r.state.ba.z() << ',' << r.state.g_w.x() << ',' << r.state.g_w.y() << ',' << r.state.g_w.z()
           << '\n';
     }
+    // Levelling (README "LINS" item 9): the final trajectory and the map turn about the first
+    // position so that the run's own gravity, fitted over every heading it walked, points down.
+    // The online trajectory stays as estimated at each scan.
+    std::vector<vins::lins::LevellingPose> lev_poses;
+    for (const auto& r : results) {
+      if (!r.has_pose) continue;
+      vins::lins::LevellingPose lp;
+      lp.t = r.t;
+      lp.R_w_b = (T_w_est * lins.FinalPose(r.t, r.state.T_w_b())).linear();
+      lp.v_w = lp.R_w_b * r.state.R_w_b.transpose() * r.state.v_w;  // the final attitude's frame
+      lev_poses.push_back(lp);
+    }
+    const vins::lins::GravityLevel level = vins::lins::EstimateGravityLevel(lev_poses, imu, cfg.gravity_mps2, cfg.levelling);
+    Eigen::Isometry3d T_level = Eigen::Isometry3d::Identity();
+    if (level.applied && !est.empty()) {
+      T_level.linear() = level.R_level;
+      T_level.translation() = est.front().p_w - level.R_level * est.front().p_w;
+      for (auto& p : est) {
+        p.p_w = T_level * p.p_w;
+        p.q_w_b = Eigen::Quaterniond(level.R_level * p.q_w_b.toRotationMatrix());
+      }
+    }
     if (scans.dropped_nan_points() > 0)
       vins::log::Warn(seq_path + ": /lidar/points: dropped " + std::to_string(scans.dropped_nan_points()) +
                       " non-finite points");
@@ -243,7 +266,7 @@ int main(int argc, char** argv) {
       vins::WriteTextFileAtomic(out_dir + "/strides.csv", st.str());
     }
     std::vector<Eigen::Vector3f> map = lins.GlobalMap();
-    const Eigen::Isometry3f T_f = T_w_est.cast<float>();
+    const Eigen::Isometry3f T_f = (T_level * T_w_est).cast<float>();
     for (auto& p : map) p = T_f * p;
     vins::eval::WritePcd(out_dir + "/map.pcd", map);
 
@@ -271,6 +294,14 @@ int main(int argc, char** argv) {
     j["dropped_nan_points"] = scans.dropped_nan_points();
     j["map_points"] = map.size();
     if (const auto* lc = lins.loop_closure()) j["loop_closure"] = LoopClosureJson(*lc);
+    j["levelling"] = {{"applied", level.applied},
+                      {"reason", level.reason},
+                      {"windows", level.windows},
+                      {"tilt_mrad", level.tilt_mrad},
+                      {"tilt_std_mrad", level.tilt_std_mrad},
+                      {"residual_rms_mps2", level.residual_rms_mps2},
+                      {"g_w", {level.g_w.x(), level.g_w.y(), level.g_w.z()}},
+                      {"ba_b", {level.ba_b.x(), level.ba_b.y(), level.ba_b.z()}}};
     if (fusion_mode.fusion) {
       const auto& fs = fusion_mode.strides;
       j["fusion"] = {{"description", fusion_mode.description},

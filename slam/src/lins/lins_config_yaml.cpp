@@ -143,6 +143,14 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     l.Read("loop_sigma_yaw_deg", q.loop_sigma_yaw_deg);
     l.Finish();
   }
+  if (m.Has("levelling")) {
+    YamlMap l = m.Child("levelling");
+    l.Read("enabled", c.levelling.enabled);
+    l.Read("window_s", c.levelling.window_s);
+    l.Read("max_tilt_std_mrad", c.levelling.max_tilt_std_mrad);
+    l.Read("min_windows", c.levelling.min_windows);
+    l.Finish();
+  }
   m.Finish();
   const std::string err = c.Validate();
   if (!err.empty()) throw InputError(m.file(), "lins." + err.substr(0, err.find(':')), err);

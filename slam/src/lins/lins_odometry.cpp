@@ -60,7 +60,7 @@ std::string FailureConfig::Validate() const {
 std::string LinsConfig::Validate() const {
   for (const std::string& e : {imu.Validate(), init.Validate(), features.Validate(), ieskf.Validate(),
                                keyframe.Validate(), degeneracy.Validate(), failure.Validate(),
-                               loop_closure.Validate()})
+                               loop_closure.Validate(), levelling.Validate()})
     if (!e.empty()) return e;
   if (local_map.window_keyframes < 1) return "local_map.window_keyframes: must be >= 1";
   if (!(local_map.edge_voxel_m > 0) || !(local_map.planar_voxel_m > 0)) return "local_map.*_voxel_m: must be > 0";

@@ -16,6 +16,7 @@
 #include "vins/lins/degeneracy.hpp"
 #include "vins/lins/features.hpp"
 #include "vins/lins/global_map.hpp"
+#include "vins/lins/gravity_levelling.hpp"
 #include "vins/lins/local_map.hpp"
 #include "vins/lins/loop_closure.hpp"
 #include "vins/lins/nav_state.hpp"
@@ -109,6 +110,7 @@ struct LinsConfig {
   DegeneracyConfig degeneracy;
   FailureConfig failure;
   LoopClosureConfig loop_closure;  ///< off by default
+  LevellingConfig levelling;       ///< of the finished run (gravity_levelling.hpp; vins_slam applies it)
   std::string Validate() const;  ///< "" when valid, else the first problem (names the key)
 };
 
