@@ -183,6 +183,7 @@ int main(int argc, char** argv) {
       }
     }
     vins::eval::Trajectory est, est_online;  // final (loop-closed) and as estimated at each scan
+    std::vector<vins::lins::LevellingPose> lev_poses;  // the final attitudes, for the levelling
     std::ostringstream csv;
     csv << "t,ms,points,edge_features,planar_features,edge_matches,planar_matches,iterations,converged,"
            "updated,keyframe,eig_F0,eig_F1,eig_F2,eig_T0,eig_T1,eig_T2,zhang_min,degenerate,"
@@ -203,6 +204,11 @@ int main(int argc, char** argv) {
       p.p_w = T_final.translation();
       p.q_w_b = Eigen::Quaterniond(T_final.linear());
       est.push_back(p);
+      vins::lins::LevellingPose lp;
+      lp.t = r.t;
+      lp.R_w_b = T_final.linear();
+      lp.v_w = lp.R_w_b * r.state.R_w_b.transpose() * r.state.v_w;  // the final attitude's frame
+      lev_poses.push_back(lp);
       ms.push_back(r.ms);
       part[0] += r.ms_deskew; part[1] += r.ms_features; part[2] += r.ms_update; part[3] += r.ms_map;
       ++tracked;
@@ -224,15 +230,6 @@ int main(int argc, char** argv) {
     // Levelling (README "LINS" item 9): the final trajectory and the map turn about the first
     // position so that the run's own gravity, fitted over every heading it walked, points down.
     // The online trajectory stays as estimated at each scan.
-    std::vector<vins::lins::LevellingPose> lev_poses;
-    for (const auto& r : results) {
-      if (!r.has_pose) continue;
-      vins::lins::LevellingPose lp;
-      lp.t = r.t;
-      lp.R_w_b = (T_w_est * lins.FinalPose(r.t, r.state.T_w_b())).linear();
-      lp.v_w = lp.R_w_b * r.state.R_w_b.transpose() * r.state.v_w;  // the final attitude's frame
-      lev_poses.push_back(lp);
-    }
     const vins::lins::GravityLevel level = vins::lins::EstimateGravityLevel(lev_poses, imu, cfg.gravity_mps2, cfg.levelling);
     Eigen::Isometry3d T_level = Eigen::Isometry3d::Identity();
     if (level.applied && !est.empty()) {

@@ -24,14 +24,16 @@ struct Synthetic {
   std::vector<LevellingPose> poses;  // in the tilted world
 };
 
-/// `circle`: radius 8 m at 0.8 m/s (0.1 rad/s of yaw); else a straight line along x. Both with
-/// 1.8 Hz vertical bobbing (1 cm) and pitch sway (10 mrad), like a walking torso.
+/// `circle`: radius 8 m at 0.8 m/s (0.1 rad/s of yaw); else a straight line along x, its heading
+/// wandering by `yaw_wander_rad` over 40 s. Both with 1.8 Hz vertical bobbing (1 cm) and pitch
+/// sway (10 mrad), like a walking torso. `v_noise_mps`: white noise on the poses' velocities (a
+/// filter's velocity error), which sets the fit's residual as in a real run.
 Synthetic Walk(bool circle, double duration_s, const Eigen::Matrix3d& R_tilt, const Eigen::Vector3d& ba_b,
-               unsigned seed) {
+               unsigned seed, double yaw_wander_rad = 0.0, double v_noise_mps = 0.0) {
   const double v = 0.8, r = 8.0, w = v / r, f_gait = 2 * M_PI * 1.8, hz = 0.01, pitch = 0.01;
   const Eigen::Vector3d g_true(0, 0, -kG);
   auto truth = [&](double t, Eigen::Matrix3d& R, Eigen::Vector3d& vel, Eigen::Vector3d& acc) {
-    const double psi = circle ? w * t : 0.0;
+    const double psi = circle ? w * t : yaw_wander_rad * std::sin(2 * M_PI * t / 40.0);
     vel = circle ? Eigen::Vector3d(v * std::cos(psi), v * std::sin(psi), 0) : Eigen::Vector3d(v, 0, 0);
     acc = circle ? Eigen::Vector3d(-v * w * std::sin(psi), v * w * std::cos(psi), 0) : Eigen::Vector3d::Zero();
     vel.z() = hz * f_gait * std::cos(f_gait * t);
@@ -59,7 +61,7 @@ Synthetic Walk(bool circle, double duration_s, const Eigen::Matrix3d& R_tilt, co
       LevellingPose p;
       p.t = t;
       p.R_w_b = R_tilt * R;
-      p.v_w = R_tilt * vel;
+      p.v_w = R_tilt * vel + v_noise_mps * Eigen::Vector3d(noise(rng), noise(rng), noise(rng)) / noise.stddev();
       s.poses.push_back(p);
     }
   }
@@ -103,6 +105,19 @@ TEST(GravityLevelling, AStraightWalkCannotTellTheBiasFromTheTiltAndIsLeftAlone) 
   EXPECT_FALSE(lev.applied);
   EXPECT_FALSE(lev.reason.empty());
   EXPECT_TRUE(lev.R_level.isIdentity(0.0));
+}
+
+TEST(GravityLevelling, AStraightWalkWhoseHeadingWandersIsRefusedByItsTiltStd) {
+  // A few degrees of heading wander (a corridor walk) make the fit solvable but not informative:
+  // the covariance gate, not the singularity check, has to refuse it. Velocity noise 0.02 m/s
+  // gives a residual of 0.014 m/s^2 per window component, inside what vins_slam's runs on the
+  // simulated scenes show (0.006-0.049).
+  const Eigen::Matrix3d R_tilt = Tilt(4.0, -5.0);
+  const Synthetic s = Walk(false, 200.0, R_tilt, Eigen::Vector3d(0.05, 0.06, -0.03), 12, 0.05, 0.02);
+  const auto lev = EstimateGravityLevel(s.poses, s.imu, kG, LevellingConfig{});
+  EXPECT_FALSE(lev.applied);
+  EXPECT_NE(lev.reason.find("tilt std"), std::string::npos) << lev.reason;
+  EXPECT_GT(lev.tilt_std_mrad, LevellingConfig{}.max_tilt_std_mrad);
 }
 
 TEST(GravityLevelling, ARunShorterThanItsWindowsIsLeftAlone) {

@@ -19,10 +19,11 @@ std::string LevellingConfig::Validate() const {
 
 namespace {
 
-/// Attitude at t between two poses (slerp).
-Eigen::Matrix3d AttitudeAt(const LevellingPose& a, const LevellingPose& b, double t) {
-  const double s = b.t > a.t ? std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
-  return Eigen::Quaterniond(a.R_w_b).slerp(s, Eigen::Quaterniond(b.R_w_b)).toRotationMatrix();
+/// Attitude at t between poses at t_a < t_b with attitudes q_a, q_b (slerp).
+Eigen::Matrix3d AttitudeAt(double t_a, const Eigen::Quaterniond& q_a, double t_b, const Eigen::Quaterniond& q_b,
+                           double t) {
+  const double s = std::clamp((t - t_a) / (t_b - t_a), 0.0, 1.0);
+  return q_a.slerp(s, q_b).toRotationMatrix();
 }
 
 /// One window of (1): y = mean(R f) - dv/T and Rbar.
@@ -47,6 +48,8 @@ GravityLevel EstimateGravityLevel(const std::vector<LevellingPose>& poses, const
     return out;
   }
   // Windows: whole pose intervals, each at least window_s long; the IMU samples inside.
+  std::vector<Eigen::Quaterniond> q(poses.size());  // converted once, not per IMU sample
+  for (std::size_t i = 0; i < poses.size(); ++i) q[i] = Eigen::Quaterniond(poses[i].R_w_b);
   std::vector<Window> win;
   Eigen::Index k = 0;
   const double rate = imu.nominal_rate_hz > 0 ? imu.nominal_rate_hz : 200.0;
@@ -61,7 +64,7 @@ GravityLevel EstimateGravityLevel(const std::vector<LevellingPose>& poses, const
     int n = 0;
     for (std::size_t j = a; j < b; ++j) {
       for (; k < imu.size() && imu.t[k] < poses[j + 1].t; ++k) {
-        const Eigen::Matrix3d R = AttitudeAt(poses[j], poses[j + 1], imu.t[k]);
+        const Eigen::Matrix3d R = AttitudeAt(poses[j].t, q[j], poses[j + 1].t, q[j + 1], imu.t[k]);
         sum_Rf += R * imu.acc.row(k).transpose();
         sum_R += R;
         ++n;

@@ -10,8 +10,8 @@
 //   mean_i(R_i f_i) = (v_w(t_b) - v_w(t_a)) / (t_b - t_a) - g_w + Rbar_k b_a        (1)
 // (f = R^T (a_w - g_w) + b_a integrated over the window; Rbar_k = mean_i R_i; b_a constant: the
 // turn-on bias dominates, its instability is ~40 ug). Unknowns: g_w's horizontal part (its
-// vertical part from |g_w| = g) and b_a: linear least squares over every window, iterated
-// once for g_z. With a single heading Rbar_k is the same for every window and b_a's horizontal
+// vertical part from |g_w| = g) and b_a: linear least squares over every window, solved three
+// times (g_z = -g, then twice from the g_xy just found). With a single heading Rbar_k is the same for every window and b_a's horizontal
 // part cannot be told from g_w's, so the fit's covariance, sigma^2 (A^T A)^-1 with sigma from
 // its own residual, decides: the run is rotated by the smallest R_level with R_level g_w
 // pointing down only when g_w's tilt is known to `max_tilt_std_mrad`.
