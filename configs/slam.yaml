@@ -58,6 +58,8 @@ lins:
     min_incidence: 0.6           # |n^T r| clamp: grazing returns weigh at most 1/0.6^2
     remap: true                  # Zhang's solution remapping along the degenerate direction(s) ...
     remap_ratio: 0.05            # ... whose eigenvalue is below this fraction of lambda_max
+    remap_max_information: 0     # ... and below this lambda (0: no cap). 20 measured, campus lins map RMSE seeds 1-5:
+                                 # 5.04 / 4.34 / 3.91 / 4.62 / 7.62 cm against 7.37 / 5.01 / 3.74 / 6.27 / 4.90: mixed, off
     remap_update: false          # also keep the LiDAR from moving p, v along them via correlations (degeneracy.hpp).
                                  # Measured with this config (correlated prior, loop closure), lins+vins, default / seed 1 /
                                  # seed 2, on vs off: corridor 3.6/1.4/2.0 vs 4.2/2.0/2.3 %; court 4.2/4.6/0.73 vs
@@ -78,7 +80,10 @@ lins:
     max_probe_disagreement_m: 0.05  # the ICP comes back within 5 cm (unique)
     odom_sigma_pos_m: 0.02       # [m/sqrt(m)] odometry edge, random walk over the step length
     odom_sigma_yaw_deg: 0.05     # [deg/sqrt(m)]
-    degenerate_sigma_rel: 0.3    # along directions eq. 2 flagged during the step: 0.3 of the step
+    degenerate_sigma_rel: 0.3    # along the step's degenerate directions: 0.3 of the step ...
+    degenerate_noise: remapped   # ... those the update took from the LiDAR (remapped, or held by VINS), not every
+                                 # direction eq. 2 flagged (flagged). Campus lins, seeds 1-5, map RMSE: 6.95 / 4.94 /
+                                 # 3.32 / 3.80 / 4.95 cm against 7.37 / 5.01 / 3.74 / 6.27 / 4.90 (README "LINS" item 8)
     loop_sigma_pos_m: 0.05       # [m] loop edge
     loop_sigma_yaw_deg: 0.2      # [deg]
   levelling:                     # README "LINS" item 9: the finished run rotated so that its own gravity points down

@@ -228,13 +228,23 @@ def run_pipeline(out):
                                          "--out", run, "--metrics", os.path.join(run, "slam.json"), "--threads", "1"],
                 logs):
             continue
+        map_errors = os.path.join(run, "map_errors.csv")
         if step(f"eval_corridor_{tag}", [exe("vins_eval"), "--estimate", os.path.join(run, "trajectory.tum"),
                                          "--truth", os.path.join(run, "truth.tum"), "--scene", scene_cfg,
                                          "--map", os.path.join(run, "map.pcd"), "--metrics",
-                                         os.path.join(run, "eval.json")], logs):
+                                         os.path.join(run, "eval.json"), "--map-errors", map_errors], logs):
             continue
         slam = json.load(open(os.path.join(run, "slam.json")))
         ev = json.load(open(os.path.join(run, "eval.json")))
+        # --map-errors lists exactly the points map_rmse_m was computed from.
+        with open(map_errors) as f:
+            header = f.readline().strip()
+            d = [float(line.split(",")[3]) for line in f]
+        rms = (sum(x * x for x in d) / len(d)) ** 0.5 if d else float("nan")
+        check(header == "x,y,z,d_m" and len(d) == ev["map_points_evaluated"]
+              and abs(rms - ev["map_rmse_m"]) <= 1e-6 * max(1.0, ev["map_rmse_m"]),
+              f"corridor {mode}: {map_errors}: header '{header}', {len(d)} rows (eval: "
+              f"{ev['map_points_evaluated']}), RMS {rms} against map_rmse_m {ev['map_rmse_m']}")
         results[mode] = (ev["relative_error_pct"], slam["degenerate_fraction"])
         if mode == "lins+vins":  # the shipped config computes the virtual foot only while fused
             fu = slam.get("fusion", {})

@@ -29,6 +29,38 @@ TEST(LinsCorridor, DegenerateAlongTheAxis) {
   EXPECT_GE(aligned, 0.9 * n);
 }
 
+TEST(LinsCorridor, EachScanReportsTheDirectionsItTookFromTheLidar) {
+  // remapped_w projects onto the directions the update dropped the LiDAR along (the loop
+  // closure's `degenerate_noise: remapped` loosens the odometry edge there): the corridor axis
+  // on the scans whose weakest eigenvalue is below remap_ratio * lambda_max, nothing on the
+  // others, and nothing at all with remapping off.
+  LinsConfig cfg = LoadLinsConfig(testing::SourceFile("configs/slam.yaml"));
+  cfg.degeneracy.remap = true;
+  const std::string scenario = testing::SourceFile("configs/sim/corridor_short.yaml");
+  const testing::Run on = testing::SimulateAndRun(scenario, cfg);
+  ASSERT_NE(on.status, LinsStatus::kFailed) << on.failure;
+  int remapped = 0, kept = 0;
+  for (const auto& s : on.results) {
+    if (!s.updated) continue;
+    const auto& e = s.degeneracy.eig_F;
+    if (s.degeneracy.degenerate && e(0) < cfg.degeneracy.remap_ratio * e(2) && e(1) >= cfg.degeneracy.remap_ratio * e(2)) {
+      ++remapped;
+      EXPECT_NEAR(s.remapped_w.trace(), 1.0, 1e-9);                     // one direction ...
+      EXPECT_NEAR((s.remapped_w * s.remapped_w - s.remapped_w).norm(), 0.0, 1e-9);  // ... a projector ...
+      EXPECT_GT(s.remapped_w(0, 0), 0.97);                              // ... onto the axis
+    } else if (e(0) >= cfg.degeneracy.remap_ratio * e(2)) {
+      ++kept;
+      EXPECT_TRUE(s.remapped_w.isZero());
+    }
+  }
+  EXPECT_GT(remapped, 100);
+  cfg.degeneracy.remap = false;
+  const testing::Run off = testing::SimulateAndRun(scenario, cfg);
+  for (const auto& s : off.results) EXPECT_TRUE(s.remapped_w.isZero());
+  RecordProperty("scans_remapped", remapped);
+  RecordProperty("scans_kept", kept);
+}
+
 /// |est - true| of the distance travelled along the corridor axis (world x), `after_s` after
 /// the first estimated pose.
 double AxisLag(const testing::Run& run, double after_s) {

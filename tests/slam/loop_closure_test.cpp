@@ -219,6 +219,12 @@ TEST(LoopClosure, DisabledOrTooYoungSearchesNothing) {
   LoopClosureConfig bad = Enabled();
   bad.min_inliers = 2;
   EXPECT_NE(bad.Validate().find("loop_closure.min_inliers"), std::string::npos);
+  LoopClosureConfig noise = Enabled();
+  noise.degenerate_noise = "remapped";
+  EXPECT_EQ(noise.Validate(), "");
+  noise.degenerate_noise = "weak";
+  EXPECT_NE(noise.Validate().find("loop_closure.degenerate_noise"), std::string::npos);
+  EXPECT_NE(noise.Validate().find("'weak'"), std::string::npos);
 }
 
 }  // namespace

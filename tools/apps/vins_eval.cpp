@@ -1,6 +1,6 @@
 // vins_eval: trajectory and map metrics (README "Evaluation (vins_eval)").
 //   vins_eval --estimate TRAJ.tum --truth TRUTH.tum [--scene SCENE.yaml --map MAP.pcd]
-//             [--map-block-m 20] [--metrics M.json] [--plot DIR]
+//             [--map-block-m 20] [--map-errors E.csv] [--metrics M.json] [--plot DIR]
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -20,7 +20,7 @@
 int main(int argc, char** argv) {
   return vins::RunMain("vins_eval", [&]() -> int {
     CLI::App app{"Trajectory (ATE, RPE, KITTI, drift, relative error) and map error metrics"};
-    std::string est_path, truth_path, scene_path, map_path, metrics_path, plot_dir;
+    std::string est_path, truth_path, scene_path, map_path, metrics_path, plot_dir, map_errors_path;
     vins::eval::EvalOptions opt;
     vins::eval::MapAlignOptions align_opt;
     app.add_option("--estimate", est_path, "estimated trajectory (TUM)")->required();
@@ -32,7 +32,11 @@ int main(int argc, char** argv) {
     app.add_option("--rpe-delta-m", opt.rpe_delta_m, "RPE pair distance [m]");
     app.add_option("--map-block-m", align_opt.block_m,
                    "edge of the cubes aligned separately for map_rmse_local_m [m]");
+    app.add_option("--map-errors", map_errors_path,
+                   "write the evaluated map points and their distance to the true surfaces (CSV x,y,z,d_m)");
     VINS_PARSE_CLI(app, argc, argv);
+    if (!map_errors_path.empty() && map_path.empty())
+      throw vins::InputError("command line", "--map-errors", "needs --scene and --map");
     if (scene_path.empty() != map_path.empty())
       throw vins::InputError("--scene/--map", scene_path.empty() ? "--scene" : "--map",
                              "the map error needs both --scene and --map");
@@ -49,6 +53,16 @@ int main(int argc, char** argv) {
       me = vins::eval::MapError(map, scene);
       r.map_rmse_m = me->rmse_m;
       ma = vins::eval::AlignedMapError(map, scene, align_opt);
+      if (!map_errors_path.empty()) {
+        // The same subsample MapError evaluates (map_points_evaluated rows).
+        std::ostringstream csv;
+        csv << "x,y,z,d_m\n" << std::setprecision(7);
+        const std::size_t step = vins::eval::MapSubsampleStep(map.size(), vins::eval::kMapErrorMaxPoints);
+        for (std::size_t i = 0; i < map.size(); i += step)
+          csv << map[i].x() << ',' << map[i].y() << ',' << map[i].z() << ','
+              << scene.Distance(map[i].cast<double>()) << '\n';
+        vins::WriteTextFileAtomic(map_errors_path, csv.str());
+      }
     }
     nlohmann::json j;
     j["matched_poses"] = r.matched;

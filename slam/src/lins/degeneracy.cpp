@@ -10,6 +10,7 @@ std::string DegeneracyConfig::Validate() const {
   if (!(eq2_ratio_threshold > 0 && eq2_ratio_threshold < 1)) return "degeneracy.eq2_ratio_threshold: must be in (0, 1)";
   if (!(zhang_threshold > 0)) return "degeneracy.zhang_threshold: must be > 0";
   if (!(remap_ratio > 0 && remap_ratio <= eq2_ratio_threshold)) return "degeneracy.remap_ratio: must be in (0, eq2_ratio_threshold]";
+  if (!(remap_max_information >= 0)) return "degeneracy.remap_max_information: must be >= 0";
   if (!(external_ratio >= 0 && external_ratio < 1)) return "degeneracy.external_ratio: must be in [0, 1)";
   if (!(external_max_information >= 0)) return "degeneracy.external_max_information: must be >= 0";
   if (!(min_incidence > 0 && min_incidence <= 1)) return "degeneracy.min_incidence: must be in (0, 1]";

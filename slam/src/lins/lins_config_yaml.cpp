@@ -104,6 +104,7 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     d.Read("criterion", c.degeneracy.criterion);
     d.Read("remap", c.degeneracy.remap);
     d.Read("remap_ratio", c.degeneracy.remap_ratio);
+    d.Read("remap_max_information", c.degeneracy.remap_max_information);
     d.Read("remap_update", c.degeneracy.remap_update);
     d.Finish();
   }
@@ -139,6 +140,7 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     l.Read("odom_sigma_pos_m", q.odom_sigma_pos_m);
     l.Read("odom_sigma_yaw_deg", q.odom_sigma_yaw_deg);
     l.Read("degenerate_sigma_rel", q.degenerate_sigma_rel);
+    l.Read("degenerate_noise", q.degenerate_noise);
     l.Read("loop_sigma_pos_m", q.loop_sigma_pos_m);
     l.Read("loop_sigma_yaw_deg", q.loop_sigma_yaw_deg);
     l.Finish();

@@ -354,13 +354,14 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
     // and D1 + D2 - D1 D2 projects onto the union of their directions.
     Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
     if (cfg_.degeneracy.remap && dg.degenerate) {
-      D = WeakDirectionProjector(dg, cfg_.degeneracy.remap_ratio);
+      D = WeakDirectionProjector(dg, cfg_.degeneracy.remap_ratio, cfg_.degeneracy.remap_max_information);
       if (external_rows) {
         const Eigen::Matrix3d D2 = WeakDirectionProjector(dg, cfg_.degeneracy.external_ratio,
                                                           cfg_.degeneracy.external_max_information);
         D = D + D2 - D * D2;
       }
     }
+    res.remapped_w = D;
     if (!D.isZero()) {
       Eigen::Matrix<double, 6, 6> Pr = Eigen::Matrix<double, 6, 6>::Identity();
       Pr.block<3, 3>(3, 3) -= D;
@@ -571,8 +572,10 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
            std::to_string(cfg_.failure.max_speed_mps) + " m/s");
   }
   if (status_ != LinsStatus::kFailed && res.updated) {
-    if (loop_) {  // the directions eq. 2 flags in this scan, for the loop closure's odometry edge
-      degenerate_sum_ += WeakDirectionProjector(res.degeneracy, cfg_.degeneracy.eq2_ratio_threshold);
+    if (loop_) {  // this scan's degenerate directions, for the loop closure's odometry edge
+      degenerate_sum_ += cfg_.loop_closure.degenerate_noise == "remapped"
+                             ? res.remapped_w
+                             : WeakDirectionProjector(res.degeneracy, cfg_.degeneracy.eq2_ratio_threshold);
       ++scans_since_kf_;
     }
     const Eigen::Isometry3d d = T_w_last_kf_.inverse() * x_.T_w_b();

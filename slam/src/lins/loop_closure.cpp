@@ -107,6 +107,8 @@ std::string LoopClosureConfig::Validate() const {
   if (!(odom_sigma_pos_m > 0)) return "loop_closure.odom_sigma_pos_m: must be > 0";
   if (!(odom_sigma_yaw_deg > 0)) return "loop_closure.odom_sigma_yaw_deg: must be > 0";
   if (!(degenerate_sigma_rel >= 0)) return "loop_closure.degenerate_sigma_rel: must be >= 0";
+  if (degenerate_noise != "flagged" && degenerate_noise != "remapped")
+    return "loop_closure.degenerate_noise: must be flagged or remapped, got '" + degenerate_noise + "'";
   if (!(loop_sigma_pos_m > 0)) return "loop_closure.loop_sigma_pos_m: must be > 0";
   if (!(loop_sigma_yaw_deg > 0)) return "loop_closure.loop_sigma_yaw_deg: must be > 0";
   return "";

@@ -23,7 +23,10 @@ struct DegeneracyConfig {
   /// Zhang's solution remapping: drop the LiDAR information along a degenerate translation
   /// direction in the update (the IMU prior and external constraints decide it).
   bool remap = true;
-  double remap_ratio = 0.05;  ///< remap eigen-directions of F F^T below this ratio of lambda_max
+  double remap_ratio = 0.05;  ///< remap eigen-directions of F F^T below this ratio of lambda_max ...
+  /// ... and, when > 0, below this absolute eigenvalue: a direction with that much geometry
+  /// keeps its LiDAR information however strong the others are (Zhang's own test is absolute).
+  double remap_max_information = 0.0;
   /// Also remap the update, as Zhang's remapping does for the solution: along the remapped
   /// directions D the position and velocity keep what the prior and the external constraints
   /// alone give, dx_{p,v} = (I - D) dx_all + D dx_{prior+external}. Dropping the information

@@ -27,7 +27,10 @@ MapErrorResult DistanceStats(std::vector<double> d);
 /// The stride of MapError's subsample: every step-th point, at most max_points.
 std::size_t MapSubsampleStep(std::size_t points, std::size_t max_points);
 
+/// Points MapError evaluates at most (an even subsample of a larger map).
+inline constexpr std::size_t kMapErrorMaxPoints = 200000;
+
 MapErrorResult MapError(const std::vector<Eigen::Vector3f>& map, const lidar_sim::Scene& scene,
-                        std::size_t max_points = 200000);
+                        std::size_t max_points = kMapErrorMaxPoints);
 
 }  // namespace vins::eval
