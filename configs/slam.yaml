@@ -81,7 +81,7 @@ lins:
     odom_sigma_pos_m: 0.02       # [m/sqrt(m)] odometry edge, random walk over the step length
     odom_sigma_yaw_deg: 0.05     # [deg/sqrt(m)]
     degenerate_sigma_rel: 0.3    # along the step's degenerate directions: 0.3 of the step ...
-    degenerate_noise: remapped   # ... those the update took from the LiDAR (remapped, or held by VINS), not every
+    degenerate_noise: remapped   # ... those the update dropped the LiDAR along (remapped, or held by VINS), not every
                                  # direction eq. 2 flagged (flagged). Campus lins, seeds 1-5, map RMSE: 6.95 / 4.94 /
                                  # 3.32 / 3.80 / 4.95 cm against 7.37 / 5.01 / 3.74 / 6.27 / 4.90 (README "LINS" item 8)
     loop_sigma_pos_m: 0.05       # [m] loop edge

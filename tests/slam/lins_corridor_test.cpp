@@ -29,7 +29,7 @@ TEST(LinsCorridor, DegenerateAlongTheAxis) {
   EXPECT_GE(aligned, 0.9 * n);
 }
 
-TEST(LinsCorridor, EachScanReportsTheDirectionsItTookFromTheLidar) {
+TEST(LinsCorridor, EachScanReportsTheDirectionsItDroppedTheLidarAlong) {
   // remapped_w projects onto the directions the update dropped the LiDAR along (the loop
   // closure's `degenerate_noise: remapped` loosens the odometry edge there): the corridor axis
   // on the scans whose weakest eigenvalue is below remap_ratio * lambda_max, nothing on the

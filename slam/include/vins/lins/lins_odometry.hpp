@@ -152,8 +152,9 @@ struct ScanResult {
   bool loop_closed = false;     ///< this keyframe closed a loop: the state was corrected
   bool external_used = false;
   DegeneracyResult degeneracy;
-  /// Projector onto the world translation directions the update took from the LiDAR (solution
-  /// remapping, and the directions the external constraint held); zero when none.
+  /// Projector onto the world translation directions along which the update dropped the LiDAR's
+  /// information (solution remapping, and the directions the external constraint held); zero
+  /// when none.
   Eigen::Matrix3d remapped_w = Eigen::Matrix3d::Zero();
   double ms = 0;                ///< [ms] processing time
   double ms_deskew = 0, ms_features = 0, ms_update = 0, ms_map = 0;  ///< [ms] parts of ms

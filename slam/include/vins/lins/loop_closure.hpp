@@ -55,9 +55,9 @@ struct LoopClosureConfig {
   /// stretch, a 5 % bias is 0.05 * sqrt(30) ~ 0.3 of each step. 0: like any other step.
   double degenerate_sigma_rel = 0.3;
   /// Which directions count as degenerate for that noise: "flagged" (eq. 2's flag, lambda below
-  /// eq2_ratio_threshold * lambda_max) or "remapped" (those the update actually took from the
-  /// LiDAR: solution remapping, and the directions VINS held). A flagged direction the LiDAR
-  /// still held keeps the ordinary noise.
+  /// eq2_ratio_threshold * lambda_max) or "remapped" (those along which the update dropped the
+  /// LiDAR's information: solution remapping, and the directions VINS held). A flagged direction
+  /// the LiDAR still held keeps the ordinary noise.
   std::string degenerate_noise = "remapped";
   double loop_sigma_pos_m = 0.05;    ///< [m] loop edge
   double loop_sigma_yaw_deg = 0.2;   ///< [deg]
