@@ -72,8 +72,7 @@ Eigen::Isometry3d PlaceOnTruth(const std::string& anchor, const vins::eval::Stam
   if (anchor == "full") {
     T.linear() = R_true * first.R_w_b.transpose();
   } else {
-    const Eigen::Matrix3d R_lev =
-        Eigen::Quaterniond::FromTwoVectors(g_w_final.normalized(), -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d R_lev = vins::lins::LevellingRotation(g_w_final.normalized());
     using vins::lins::YawOf;
     T.linear() = vins::lins::RotZ(YawOf(R_true) - YawOf(R_lev * first.R_w_b)) * R_lev;
   }

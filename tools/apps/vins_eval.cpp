@@ -50,19 +50,20 @@ int main(int argc, char** argv) {
     if (!scene_path.empty()) {
       const vins::lidar_sim::Scene scene = vins::lidar_sim::LoadSceneFile(scene_path);
       const std::vector<Eigen::Vector3f> map = vins::eval::ReadPcd(map_path);
-      me = vins::eval::MapError(map, scene);
-      r.map_rmse_m = me->rmse_m;
-      ma = vins::eval::AlignedMapError(map, scene, align_opt);
-      if (!map_errors_path.empty()) {
-        // The same subsample MapError evaluates (map_points_evaluated rows).
+      const std::vector<double> d = vins::eval::MapDistances(map, scene);
+      if (!map_errors_path.empty()) {  // the points map_rmse_m is computed from, with their distances
         std::ostringstream csv;
         csv << "x,y,z,d_m\n" << std::setprecision(7);
         const std::size_t step = vins::eval::MapSubsampleStep(map.size(), vins::eval::kMapErrorMaxPoints);
-        for (std::size_t i = 0; i < map.size(); i += step)
-          csv << map[i].x() << ',' << map[i].y() << ',' << map[i].z() << ','
-              << scene.Distance(map[i].cast<double>()) << '\n';
+        for (std::size_t k = 0; k < d.size(); ++k) {
+          const Eigen::Vector3f& p = map[k * step];
+          csv << p.x() << ',' << p.y() << ',' << p.z() << ',' << d[k] << '\n';
+        }
         vins::WriteTextFileAtomic(map_errors_path, csv.str());
       }
+      me = vins::eval::DistanceStats(d);
+      r.map_rmse_m = me->rmse_m;
+      ma = vins::eval::AlignedMapError(map, scene, align_opt);
     }
     nlohmann::json j;
     j["matched_poses"] = r.matched;

@@ -17,6 +17,10 @@ std::string LevellingConfig::Validate() const {
   return "";
 }
 
+Eigen::Matrix3d LevellingRotation(const Eigen::Vector3d& g_w) {
+  return Eigen::Quaterniond::FromTwoVectors(g_w, -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
 namespace {
 
 /// Attitude at t between poses at t_a < t_b with attitudes q_a, q_b (slerp).
@@ -98,10 +102,13 @@ GravityLevel EstimateGravityLevel(const std::vector<LevellingPose>& poses, const
     return out;
   }
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(AtA);
+  // |g_w| = g: the vertical part of the horizontal part x(0), x(1).
+  const auto g_z_of = [gravity_mps2](const Eigen::VectorXd& x) {
+    return -std::sqrt(std::max(0.0, gravity_mps2 * gravity_mps2 - (x(0) * x(0) + x(1) * x(1))));
+  };
   Eigen::VectorXd x = Eigen::VectorXd::Zero(5), y(m);
   for (int it = 0; it < 3; ++it) {
-    const double gxy2 = x(0) * x(0) + x(1) * x(1);
-    const double g_z = -std::sqrt(std::max(0.0, gravity_mps2 * gravity_mps2 - gxy2));
+    const double g_z = g_z_of(x);
     for (int i = 0; i < out.windows; ++i) y.segment<3>(3 * i) = win[i].y + Eigen::Vector3d(0, 0, g_z);
     x = ldlt.solve(A.transpose() * y);
   }
@@ -111,16 +118,15 @@ GravityLevel EstimateGravityLevel(const std::vector<LevellingPose>& poses, const
   const Eigen::Matrix2d C_gxy = sigma2 * ldlt.solve(Eigen::MatrixXd::Identity(5, 5)).topLeftCorner<2, 2>();
   out.tilt_std_mrad = 1e3 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C_gxy).eigenvalues()(1))) /
                       gravity_mps2;
-  const double gxy2 = x(0) * x(0) + x(1) * x(1);
-  out.g_w = Eigen::Vector3d(x(0), x(1), -std::sqrt(std::max(0.0, gravity_mps2 * gravity_mps2 - gxy2)));
+  out.g_w = Eigen::Vector3d(x(0), x(1), g_z_of(x));
   out.ba_b = x.tail<3>();
-  out.tilt_mrad = 1e3 * std::atan2(std::sqrt(gxy2), -out.g_w.z());
+  out.tilt_mrad = 1e3 * std::atan2(out.g_w.head<2>().norm(), -out.g_w.z());
   if (!(out.tilt_std_mrad <= cfg.max_tilt_std_mrad)) {
     out.reason = "tilt std " + std::to_string(out.tilt_std_mrad) + " mrad > max_tilt_std_mrad " +
                  std::to_string(cfg.max_tilt_std_mrad);
     return out;
   }
-  out.R_level = Eigen::Quaterniond::FromTwoVectors(out.g_w, -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  out.R_level = LevellingRotation(out.g_w);
   out.applied = true;
   return out;
 }

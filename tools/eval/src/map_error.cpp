@@ -118,13 +118,18 @@ std::size_t MapSubsampleStep(std::size_t points, std::size_t max_points) {
   return std::max<std::size_t>(1, (points + max_points - 1) / max_points);
 }
 
+std::vector<double> MapDistances(const std::vector<Eigen::Vector3f>& map, const lidar_sim::Scene& scene,
+                                 std::size_t max_points) {
+  std::vector<double> d;
+  if (map.empty()) return d;
+  const std::size_t step = MapSubsampleStep(map.size(), max_points);
+  for (std::size_t i = 0; i < map.size(); i += step) d.push_back(scene.Distance(map[i].cast<double>()));
+  return d;
+}
+
 MapErrorResult MapError(const std::vector<Eigen::Vector3f>& map, const lidar_sim::Scene& scene,
                         std::size_t max_points) {
-  if (map.empty()) return {};
-  const std::size_t step = MapSubsampleStep(map.size(), max_points);
-  std::vector<double> d;
-  for (std::size_t i = 0; i < map.size(); i += step) d.push_back(scene.Distance(map[i].cast<double>()));
-  return DistanceStats(std::move(d));
+  return DistanceStats(MapDistances(map, scene, max_points));
 }
 
 }  // namespace vins::eval

@@ -51,6 +51,9 @@ struct GravityLevel {
   Eigen::Matrix3d R_level = Eigen::Matrix3d::Identity();
 };
 
+/// The smallest rotation taking the gravity vector g_w (any length) onto -z.
+Eigen::Matrix3d LevellingRotation(const Eigen::Vector3d& g_w);
+
 /// Fits (1) over the run. `poses` in increasing time; `imu` the torso stream on the same clock.
 /// Does not throw on a run too short or with too few headings: `applied` is false and `reason`
 /// says why. InputError on non-increasing pose times or a non-positive gravity.

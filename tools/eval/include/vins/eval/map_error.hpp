@@ -30,6 +30,10 @@ std::size_t MapSubsampleStep(std::size_t points, std::size_t max_points);
 /// Points MapError evaluates at most (an even subsample of a larger map).
 inline constexpr std::size_t kMapErrorMaxPoints = 200000;
 
+/// Distances to the true surfaces of map[k * MapSubsampleStep(map.size(), max_points)], k = 0, 1, ...
+std::vector<double> MapDistances(const std::vector<Eigen::Vector3f>& map, const lidar_sim::Scene& scene,
+                                 std::size_t max_points = kMapErrorMaxPoints);
+/// DistanceStats of MapDistances.
 MapErrorResult MapError(const std::vector<Eigen::Vector3f>& map, const lidar_sim::Scene& scene,
                         std::size_t max_points = kMapErrorMaxPoints);
 
