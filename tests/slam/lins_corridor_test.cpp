@@ -61,6 +61,28 @@ TEST(LinsCorridor, EachScanReportsTheDirectionsItDroppedTheLidarAlong) {
   RecordProperty("scans_kept", kept);
 }
 
+TEST(LinsCorridor, AnImuOnlyScanDroppedTheLidarAlongEveryDirection) {
+  // A scan with too few correspondences is IMU-only: its remapped_w is the identity, so the
+  // loop closure's odometry edge counts it as unheld in every direction.
+  LinsConfig cfg = LoadLinsConfig(testing::SourceFile("configs/slam.yaml"));
+  constexpr std::size_t kFirst = 40, kLast = 44;  // these scans keep 10 points
+  const testing::Run run = testing::SimulateAndRun(
+      testing::SourceFile("configs/sim/corridor_short.yaml"), cfg, {}, [&](std::size_t n, RawScan& s) {
+        if (n < kFirst || n > kLast) return;
+        s.xyz_l.resize(10);
+        s.dt.resize(10);
+        s.ring.resize(10);
+      });
+  ASSERT_NE(run.status, LinsStatus::kFailed) << run.failure;
+  ASSERT_GT(run.results.size(), kLast + 1);
+  for (std::size_t n = kFirst; n <= kLast; ++n) {
+    EXPECT_FALSE(run.results[n].updated) << "scan " << n;
+    EXPECT_TRUE(run.results[n].remapped_w.isIdentity()) << "scan " << n;
+  }
+  EXPECT_TRUE(run.results[kLast + 1].updated);  // and the LiDAR takes over again
+  EXPECT_FALSE(run.results[kLast + 1].remapped_w.isIdentity());
+}
+
 /// |est - true| of the distance travelled along the corridor axis (world x), `after_s` after
 /// the first estimated pose.
 double AxisLag(const testing::Run& run, double after_s) {

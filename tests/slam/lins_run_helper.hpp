@@ -22,10 +22,12 @@ struct Run {
   std::unique_ptr<LinsOdometry> lins;  ///< kept for inspection (loop closure, maps)
 };
 
-/// `make_external` (optional) builds an external constraint for the run from the scenario.
+/// `make_external` (optional) builds an external constraint for the run from the scenario;
+/// `edit_scan` (optional) changes the n-th scan before LINS sees it.
 inline Run SimulateAndRun(
     const std::string& scenario, const LinsConfig& cfg,
-    const std::function<std::unique_ptr<ExternalConstraint>(const lidar_sim::ScenarioConfig&)>& make_external = {}) {
+    const std::function<std::unique_ptr<ExternalConstraint>(const lidar_sim::ScenarioConfig&)>& make_external = {},
+    const std::function<void(std::size_t n, RawScan&)>& edit_scan = {}) {
   Run run;
   lidar_sim::Scene scene;
   std::string text;
@@ -48,6 +50,7 @@ inline Run SimulateAndRun(
     for (Eigen::Index i = 0; i < s.xyz.rows(); ++i) raw.xyz_l.push_back(s.xyz.row(i).transpose());
     raw.dt = s.dt;
     raw.ring = s.ring;
+    if (edit_scan) edit_scan(run.results.size(), raw);
     if (!FeedImuThrough(lins, imu, k, raw.t0 + raw.duration_s)) break;  // the IMU ends first
     run.results.push_back(lins.ProcessScan(raw));
     if (lins.status() == LinsStatus::kFailed) break;

@@ -79,7 +79,9 @@ GlobalVoxelMapConfig GlobalConfig(const LinsConfig& cfg) {
 }
 }  // namespace
 
-LinsOdometry::LinsOdometry(const LinsConfig& cfg) : cfg_(cfg), map_(cfg.local_map), global_(GlobalConfig(cfg)) {
+LinsOdometry::LinsOdometry(const LinsConfig& cfg)
+    : cfg_(cfg), map_(cfg.local_map), global_(GlobalConfig(cfg)),
+      noise_on_remapped_(cfg.loop_closure.degenerate_noise == "remapped") {
   if (cfg_.loop_closure.enabled) loop_ = std::make_unique<LoopClosure>(cfg_.loop_closure);
 }
 LinsOdometry::~LinsOdometry() = default;
@@ -329,7 +331,8 @@ void LinsOdometry::Update(const FeatureSet& f, ScanResult& res) {
     res.degeneracy = AnalyzeDegeneracy(cons, x.R_w_b, JtJ_unit, cfg_.degeneracy);
     if (n_plane + n_line < cfg_.failure.min_correspondences) {
       res.updated = false;
-      x_ = x_prior;  // IMU-only for this scan
+      res.remapped_w.setIdentity();  // IMU-only for this scan: the LiDAR dropped along every direction
+      x_ = x_prior;
       return;
     }
     // The external constraint (VINS) first: whether it gives rows this scan decides whether
@@ -437,7 +440,7 @@ bool LinsOdometry::AddToMaps(const FeatureSet& f, const std::vector<std::vector<
     for (const auto& q : f.planar_b) pb.push_back(q.cast<float>());
     // Body-frame voxels of the global map's size: the map keeps one point per voxel anyway.
     for (const auto& q : VoxelDownsample(map_b, cfg_.keyframe.global_voxel_m)) mb.push_back(q.cast<float>());
-    // The step since the last keyframe, noisy along the directions flagged degenerate meanwhile.
+    // The step since the last keyframe, noisy along the directions the LiDAR did not hold meanwhile.
     const double step = (x_.p_w - T_w_last_kf_.translation()).norm();
     const Eigen::Matrix3d D_mean = scans_since_kf_ > 0 ? (degenerate_sum_ / scans_since_kf_).eval() : Eigen::Matrix3d::Zero().eval();
     const Eigen::Matrix3d step_cov = std::pow(cfg_.loop_closure.degenerate_sigma_rel * step, 2) * D_mean;
@@ -571,13 +574,15 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
       Fail("diverged: speed " + std::to_string(x_.v_w.norm()) + " m/s exceeds " +
            std::to_string(cfg_.failure.max_speed_mps) + " m/s");
   }
+  if (status_ != LinsStatus::kFailed && loop_) {
+    // This scan's share of the loop closure's odometry edge: the directions the LiDAR did not
+    // hold (an IMU-only scan: every direction, whichever rule).
+    degenerate_sum_ += noise_on_remapped_ || !res.updated
+                           ? res.remapped_w
+                           : WeakDirectionProjector(res.degeneracy, cfg_.degeneracy.eq2_ratio_threshold);
+    ++scans_since_kf_;
+  }
   if (status_ != LinsStatus::kFailed && res.updated) {
-    if (loop_) {  // this scan's degenerate directions, for the loop closure's odometry edge
-      degenerate_sum_ += cfg_.loop_closure.degenerate_noise == "remapped"
-                             ? res.remapped_w
-                             : WeakDirectionProjector(res.degeneracy, cfg_.degeneracy.eq2_ratio_threshold);
-      ++scans_since_kf_;
-    }
     const Eigen::Isometry3d d = T_w_last_kf_.inverse() * x_.T_w_b();
     const double ang = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
     if (d.translation().norm() > cfg_.keyframe.dist_m || ang > cfg_.keyframe.angle_deg) {

@@ -154,7 +154,7 @@ struct ScanResult {
   DegeneracyResult degeneracy;
   /// Projector onto the world translation directions along which the update dropped the LiDAR's
   /// information (solution remapping, and the directions the external constraint held); zero
-  /// when none.
+  /// when none, the identity on an IMU-only scan (`updated` false).
   Eigen::Matrix3d remapped_w = Eigen::Matrix3d::Zero();
   double ms = 0;                ///< [ms] processing time
   double ms_deskew = 0, ms_features = 0, ms_update = 0, ms_map = 0;  ///< [ms] parts of ms
@@ -213,7 +213,8 @@ class LinsOdometry {
   double last_scan_t0_ = -1e300;
   ExternalConstraint* external_ = nullptr;
   std::unique_ptr<LoopClosure> loop_;
-  Eigen::Matrix3d degenerate_sum_ = Eigen::Matrix3d::Zero();  ///< sum of degenerate projectors since the last keyframe
+  Eigen::Matrix3d degenerate_sum_ = Eigen::Matrix3d::Zero();  ///< sum of the scans' remapped_w (or eq.-2 projectors) since the last keyframe
+  bool noise_on_remapped_;  ///< loop_closure.degenerate_noise == "remapped" (else "flagged")
   /// InitConfig::gravity_release_turn_deg: the bias/gravity split still to enter P, dba = w,
   /// dg = R0 w with w ~ N(0, S_perp) (w across the still's specific force).
   struct PendingGravitySplit {

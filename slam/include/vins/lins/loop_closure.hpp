@@ -49,8 +49,9 @@ struct LoopClosureConfig {
   /// sigma^2 = s^2 * max(d, 0.1 m) / 1 m.
   double odom_sigma_pos_m = 0.02;    ///< [m/sqrt(m)]
   double odom_sigma_yaw_deg = 0.05;  ///< [deg/sqrt(m)]
-  /// Odometry steps taken while the LiDAR was degenerate (eq. 2 flag): their noise along the
-  /// degenerate directions is this fraction of the step length. The IMU/VINS error there is a
+  /// Odometry steps taken while the LiDAR was degenerate (`degenerate_noise` below; an IMU-only
+  /// scan counts in every direction): their noise along those directions is this fraction of
+  /// the step length. The IMU/VINS error there is a
   /// bias (a few % of the distance), not white noise: spread as white noise over a 30-keyframe
   /// stretch, a 5 % bias is 0.05 * sqrt(30) ~ 0.3 of each step. 0: like any other step.
   double degenerate_sigma_rel = 0.3;
