@@ -56,7 +56,9 @@ GravityLevel EstimateGravityLevel(const std::vector<LevellingPose>& poses, const
   for (std::size_t i = 0; i < poses.size(); ++i) q[i] = Eigen::Quaterniond(poses[i].R_w_b);
   std::vector<Window> win;
   Eigen::Index k = 0;
-  const double rate = imu.nominal_rate_hz > 0 ? imu.nominal_rate_hz : 200.0;
+  // The rate the gap test below expects: the configured one, else the stream's own mean rate.
+  const double span = imu.size() > 1 ? imu.t[imu.size() - 1] - imu.t[0] : 0.0;
+  const double rate = imu.nominal_rate_hz > 0 ? imu.nominal_rate_hz : span > 0 ? (imu.size() - 1) / span : 0.0;
   for (std::size_t a = 0; a + 1 < poses.size();) {
     std::size_t b = a + 1;
     while (b + 1 < poses.size() && poses[b].t - poses[a].t < cfg.window_s) ++b;
