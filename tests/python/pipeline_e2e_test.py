@@ -37,6 +37,21 @@ E2E = os.path.join(SRC, "tests", "e2e")
 SEED = os.environ.get("VINS_E2E_SEED", "1")
 EXES = ["vins_simulate", "vins_dataset", "vins_train_classifier", "vins_train_regressor", "vins_slam", "vins_eval"]
 MODES = ["lins", "lins+vins", "lins+foot"]
+
+
+def _pin_blas_kernel():
+    """The demo's OpenBLAS kernel (tools/scripts/pipeline.sh), not the one the CPU would pick (README "Fusion")."""
+    if os.uname().machine != "x86_64":
+        return
+    try:
+        with open("/proc/cpuinfo") as f:
+            if " avx2" in f.read():
+                os.environ.setdefault("OPENBLAS_CORETYPE", "Haswell")
+    except OSError:
+        pass
+
+
+_pin_blas_kernel()
 LIDAR_RANGE_M = 100.0  # VLP-16 (SYSTEM.md): the corridor's end walls must stay beyond it
 
 # Bars, with margin over what was measured on simulation seeds 1-5 (seed 1 is the test's):
