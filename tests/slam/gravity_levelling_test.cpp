@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "vins/common/errors.hpp"
 #include "vins/lins/gravity_levelling.hpp"
@@ -98,36 +99,38 @@ TEST(GravityLevelling, RecoversTheTiltAndTheBiasFromEveryHeading) {
   EXPECT_LT(flat.tilt_mrad, 3 * flat.tilt_std_mrad + 0.01);
 }
 
+/// The samples i of `s` for which keep(i) holds; no nominal rate.
+template <class Keep>
+vins::ImuStream KeepSamples(const vins::ImuStream& s, Keep keep) {
+  std::vector<Eigen::Index> idx;
+  for (Eigen::Index i = 0; i < s.size(); ++i)
+    if (keep(i)) idx.push_back(i);
+  vins::ImuStream out;
+  out.Resize(static_cast<Eigen::Index>(idx.size()));
+  for (Eigen::Index k = 0; k < out.size(); ++k) {
+    out.t[k] = s.t[idx[k]];
+    out.acc.row(k) = s.acc.row(idx[k]);
+    out.gyro.row(k) = s.gyro.row(idx[k]);
+  }
+  return out;
+}
+
 TEST(GravityLevelling, AStreamWithoutANominalRateIsCheckedForGapsAtItsOwnRate) {
   // A 50 Hz stream that does not say its rate: each window has all its samples, so every window
   // is used (a fixed 200 Hz guess would call each one half empty and refuse them all).
   const Eigen::Matrix3d R_tilt = Tilt(4.0, -5.0);
   const Eigen::Vector3d ba(0.05, 0.06, -0.03);
   const Synthetic s = Walk(true, 200.0, R_tilt, ba, 7);
-  vins::ImuStream slow;
-  slow.Resize(s.imu.size() / 4);
-  for (Eigen::Index i = 0; i < slow.size(); ++i) {
-    slow.t[i] = s.imu.t[4 * i];
-    slow.acc.row(i) = s.imu.acc.row(4 * i);
-    slow.gyro.row(i) = s.imu.gyro.row(4 * i);
-  }
-  slow.nominal_rate_hz = 0;
+  const vins::ImuStream slow = KeepSamples(s.imu, [](Eigen::Index i) { return i % 4 == 0; });
+  ASSERT_EQ(slow.nominal_rate_hz, 0.0);
   const auto full = EstimateGravityLevel(s.poses, s.imu, kG, LevellingConfig{});
   const auto lev = EstimateGravityLevel(s.poses, slow, kG, LevellingConfig{});
   ASSERT_TRUE(lev.applied) << lev.reason;
   EXPECT_EQ(lev.windows, full.windows);
   EXPECT_LT(VerticalErrorMrad(lev.R_level, R_tilt), 0.1);
   // A stream with a gap still loses the windows inside it.
-  vins::ImuStream gap = slow;
-  const Eigen::Index keep = slow.size() / 2, cut = 20 * 50;  // 20 s missing in the middle
-  gap.Resize(slow.size() - cut);
-  gap.t.head(keep) = slow.t.head(keep);
-  gap.acc.topRows(keep) = slow.acc.topRows(keep);
-  gap.gyro.topRows(keep) = slow.gyro.topRows(keep);
-  const Eigen::Index rest = slow.size() - keep - cut;
-  gap.t.tail(rest) = slow.t.tail(rest);
-  gap.acc.bottomRows(rest) = slow.acc.bottomRows(rest);
-  gap.gyro.bottomRows(rest) = slow.gyro.bottomRows(rest);
+  const Eigen::Index from = slow.size() / 2, cut = 20 * 50;  // 20 s missing in the middle
+  const vins::ImuStream gap = KeepSamples(slow, [&](Eigen::Index i) { return i < from || i >= from + cut; });
   const auto holed = EstimateGravityLevel(s.poses, gap, kG, LevellingConfig{});
   EXPECT_LE(holed.windows, full.windows - 9);  // 2 s windows: at least 9 of the 10 in the gap
 }
