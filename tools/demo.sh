@@ -4,7 +4,8 @@
 #   -> export -> simulate the scenarios -> run every mode -> evaluate -> report.
 # Usage: tools/demo.sh [--out DIR]
 # Environment: VINS_DEMO_SEED (simulation seed, default 1), VINS_DEMO_SCENES (default
-# "corridor court campus"), VINS_DEMO_REGRESSOR_CONFIG (default configs/demo/virtual_imu.yaml).
+# "corridor court campus"), VINS_DEMO_REGRESSOR_CONFIG (default configs/demo/virtual_imu.yaml),
+# VINS_DEMO_JOBS (steps side by side, default the number of cores; 1: one after another).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/scripts/common.sh"
 

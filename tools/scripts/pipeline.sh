@@ -19,23 +19,28 @@ SUMMARY="$OUT/summary.txt"
 : > "$SUMMARY"
 
 have() { [ -x "$BIN/$1" ]; }
-step() {  # step NAME CMD...
+step() {  # step NAME CMD...  (its line is printed whole when it ends: steps may run side by side)
   local name="$1"; shift
   local t0=$(date +%s)
-  printf '%-28s ' "$name"
   if "$@" > "$OUT/logs/$name.log" 2>&1; then
     local dt=$(( $(date +%s) - t0 ))
-    echo "ok (${dt} s)"
+    printf '%-28s ok (%d s)\n' "$name" "$dt"
     echo "$name ok ${dt}s" >> "$SUMMARY"
   else
     local rc=$?
-    echo "FAILED (exit $rc, see $OUT/logs/$name.log)"
-    tail -5 "$OUT/logs/$name.log" | sed 's/^/    /'
+    printf '%-28s FAILED (exit %d, see %s)\n%s\n' "$name" "$rc" "$OUT/logs/$name.log" \
+      "$(tail -5 "$OUT/logs/$name.log" | sed 's/^/    /')"
     echo "$name FAILED rc=$rc" >> "$SUMMARY"
     return $rc
   fi
 }
 skip() { printf '%-28s %s\n' "$1" "not available: $2"; echo "$1 not-available" >> "$SUMMARY"; }
+# Every executable here runs on one thread (training: `threads: 1`; vins_slam: the models on one
+# thread), so independent steps run side by side, one per core: the scenes are simulated while
+# the models train, and the scenario runs go in lanes. Each run still has a core to itself, so
+# the runtime it reports is one core's. VINS_DEMO_JOBS overrides (1: one step after another).
+JOBS="${VINS_DEMO_JOBS:-$(nproc 2>/dev/null || echo 1)}"
+[ "$JOBS" -ge 1 ] 2>/dev/null || { echo "pipeline: VINS_DEMO_JOBS must be a positive integer, got '$JOBS'" >&2; exit 2; }
 
 GAIT_SCENARIO="$ROOT/configs/sim/gait_sessions.yaml"
 CLS_CFG="$ROOT/configs/gait_classifier.yaml"
@@ -46,6 +51,23 @@ echo "== data: simulate gait sessions, build the dataset"
 step simulate_sessions "$BIN/vins_simulate" --scenario "$GAIT_SCENARIO" --out "$OUT/sessions" --seed "$SEED"
 step build_dataset "$BIN/vins_dataset" --config "$ROOT/configs/dataset.yaml" --recordings "$OUT/sessions" \
   --out "$OUT/dataset.h5" --metrics "$OUT/metrics/dataset.json"
+
+# The scenes do not depend on the models: with a second core they are simulated while the models train.
+simulate_scenes() {
+  local scene cfg
+  for scene in $SCENES; do
+    cfg="$ROOT/configs/sim/$scene.yaml"
+    [ -f "$cfg" ] || { skip "scene_$scene" "no $cfg"; continue; }
+    rm -f "$OUT/scenes/$scene/.simulated"
+    step "simulate_$scene" "$BIN/vins_simulate" --scenario "$cfg" --out "$OUT/scenes/$scene" --seed "$SEED" \
+      && : > "$OUT/scenes/$scene/.simulated" || true
+  done
+}
+SIM_PID=""
+if have vins_slam; then
+  echo "== scenarios: simulated$( [ "$JOBS" -ge 2 ] && echo " beside the training" )"
+  if [ "$JOBS" -ge 2 ]; then simulate_scenes & SIM_PID=$!; else simulate_scenes; fi
+fi
 
 echo "== train and export"
 if have vins_train_classifier; then
@@ -81,12 +103,19 @@ else skip vins_route "vins_zupt or route scenario not built"; fi
 
 echo "== scenarios: LINS alone and with VINS"
 if have vins_slam; then
+  [ -n "$SIM_PID" ] && wait "$SIM_PID"
+  # Every (scene, mode) run, then its evaluation; run j goes to lane j % JOBS.
+  runs=()
   for scene in $SCENES; do
-    cfg="$ROOT/configs/sim/$scene.yaml"
-    [ -f "$cfg" ] || { skip "scene_$scene" "no $cfg"; continue; }
-    step "simulate_$scene" "$BIN/vins_simulate" --scenario "$cfg" --out "$OUT/scenes/$scene" --seed "$SEED" || continue
-    seq="$(ls "$OUT/scenes/$scene"/*.h5 | head -1)"
-    for mode in lins lins+vins lins+foot; do
+    [ -f "$OUT/scenes/$scene/.simulated" ] || { skip "slam_$scene" "simulate_$scene did not finish"; continue; }
+    for mode in lins lins+vins lins+foot; do runs+=("$scene $mode"); done
+  done
+  scenario_lane() {
+    local j scene mode cfg seq run
+    for ((j = $1; j < ${#runs[@]}; j += JOBS)); do
+      read -r scene mode <<< "${runs[$j]}"
+      cfg="$ROOT/configs/sim/$scene.yaml"
+      seq="$(ls "$OUT/scenes/$scene"/*.h5 | head -1)"
       run="$OUT/runs/$scene/${mode//+/_}"
       step "slam_${scene}_${mode//+/_}" "$BIN/vins_slam" --sequence "$seq" --config "$ROOT/configs/slam.yaml" \
         --mode "$mode" --models "$OUT/models" --out "$run" --metrics "$run/slam.json" || true
@@ -97,7 +126,10 @@ if have vins_slam; then
           --scene "$cfg" --map "$run/map.pcd" --metrics "$run/eval.json" || true
       fi
     done
-  done
+  }
+  pids=()
+  for ((lane = 0; lane < JOBS; ++lane)); do scenario_lane "$lane" & pids+=($!); done
+  for pid in "${pids[@]}"; do wait "$pid"; done
 else skip scenarios "vins_slam not built"; fi
 
 echo "== virtual foot IMU and gait timelines for the report"
