@@ -64,9 +64,12 @@ simulate_scenes() {
   done
 }
 SIM_PID=""
+# A step that stops the pipeline (set -e) stops the simulations beside it too: they run as a
+# process group of their own (set -m), so the group goes, the simulator with it.
+trap '[ -z "$SIM_PID" ] || kill -- -"$SIM_PID" 2>/dev/null || true' EXIT
 if have vins_slam; then
   echo "== scenarios: simulated$( [ "$JOBS" -ge 2 ] && echo " beside the training" )"
-  if [ "$JOBS" -ge 2 ]; then simulate_scenes & SIM_PID=$!; else simulate_scenes; fi
+  if [ "$JOBS" -ge 2 ]; then set -m; simulate_scenes & SIM_PID=$!; set +m; else simulate_scenes; fi
 fi
 
 echo "== train and export"
