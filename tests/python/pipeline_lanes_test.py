@@ -2,13 +2,12 @@
 executables that only record what they were asked to do, so it takes seconds, not the demo's minutes.
 - with one lane and with two, every scene is simulated once and every (scene, mode) run happens once,
   after its scene's simulation, and every step's line is printed whole;
-- a step that stops the pipeline also stops the simulations running beside it (no simulator left);
+- a scene whose simulation fails has its runs reported as not available; the other scenes run;
 - a VINS_DEMO_JOBS that is not a positive integer is refused with exit code 2, naming it."""
 import os
 import re
 import subprocess
 import tempfile
-import time
 
 SRC = os.environ.get("VINS_SOURCE_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 PIPELINE = os.path.join(SRC, "tools", "scripts", "pipeline.sh")
@@ -16,14 +15,15 @@ SCENES = ["corridor", "court"]
 MODES = ["lins", "lins+vins", "lins+foot"]
 
 # The stubs log one line per call to $STUB_LOG. The scene simulator writes its sequence after a
-# pause (so the lanes really overlap), the gait-session one returns at once; vins_slam fails when
-# its sequence is not there yet.
+# pause, the gait-session one returns at once; vins_slam fails when its sequence is not there yet.
 SIMULATE = r"""#!/bin/bash
 out=""; scen=""
 while (($#)); do case "$1" in --out) out="$2"; shift;; --scenario) scen="$2";; esac; shift; done
 echo "simulate $(basename "$scen" .yaml) $$" >> "$STUB_LOG"
 case "$scen" in *gait_sessions*) exit 0;; esac
-sleep "${STUB_SIM_S:-0.5}"
+# The court takes longer: with two lanes, the other lane reaches the court's runs while it is simulated.
+case "$scen" in *court*) sleep 1.5;; *) sleep 0.2;; esac
+[ "$(basename "$scen" .yaml)" = "$STUB_FAIL_SCENE" ] && exit 4
 mkdir -p "$out" && : > "$out/sequence.h5"
 """
 SLAM = r"""#!/bin/bash
@@ -33,18 +33,11 @@ while (($#)); do case "$1" in --sequence) seq="$2"; shift;; --mode) mode="$2"; s
 echo "slam $(basename "$(dirname "$seq")") $mode" >> "$STUB_LOG"
 """
 OK = "#!/bin/bash\nexit 0\n"
-# Fails once a scene's simulation has started beside it (at most 10 s later).
-FAIL = r"""#!/bin/bash
-for i in $(seq 100); do grep -q "^simulate corridor" "$STUB_LOG" 2>/dev/null && break; sleep 0.1; done
-exit 3
-"""
-
-
-def make_bin(root, classifier=OK):
+def make_bin(root):
     b = os.path.join(root, "bin")
     os.makedirs(b)
     for name, text in {"vins_simulate": SIMULATE, "vins_slam": SLAM, "vins_dataset": OK,
-                       "vins_train_classifier": classifier}.items():
+                       "vins_train_classifier": OK}.items():
         p = os.path.join(b, name)
         with open(p, "w") as f:
             f.write(text)
@@ -52,30 +45,15 @@ def make_bin(root, classifier=OK):
     return b
 
 
-def run(root, jobs, classifier=OK, sim_s="0.5"):
-    b = make_bin(root, classifier)
+def run(root, jobs, fail_scene=""):
+    b = make_bin(root)
     log = os.path.join(root, "stub.log")
     env = dict(os.environ, VINS_DEMO_JOBS=str(jobs), VINS_DEMO_SCENES=" ".join(SCENES), STUB_LOG=log,
-               STUB_SIM_S=sim_s)
+               STUB_FAIL_SCENE=fail_scene)
     p = subprocess.run(["bash", PIPELINE, b, os.path.join(root, "out"), "0"], env=env,
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
     calls = open(log).read().splitlines() if os.path.exists(log) else []
     return p, calls
-
-
-def stopped_within(pid, seconds):
-    """The process is gone, or a zombie (killed, not yet reaped by whoever adopted it)."""
-    t_end = time.time() + seconds
-    while time.time() < t_end:
-        try:
-            with open(f"/proc/{pid}/stat") as f:
-                state = f.read().rsplit(")", 1)[1].split()[0]
-        except OSError:
-            return True
-        if state == "Z":
-            return True
-        time.sleep(0.1)
-    return False
 
 
 def check_every_step_once(jobs):
@@ -98,18 +76,16 @@ def test_one_lane_and_two_run_every_step_once():
     check_every_step_once(2)
 
 
-def test_a_failed_step_stops_the_simulations_beside_it():
+def test_a_scene_that_was_not_simulated_is_not_run():
     with tempfile.TemporaryDirectory() as d:
-        t0 = time.time()
-        p, calls = run(d, 2, classifier=FAIL, sim_s="30")
-        # It returns at once: nothing beside it holds its output open until the 30 s simulations end.
-        assert time.time() - t0 < 15, f"the pipeline took {time.time() - t0:.0f} s to stop"
-        assert p.returncode == 3, p.stdout
-        assert re.search(r"^train_classifier +FAILED \(exit 3", p.stdout, re.M), p.stdout
-        pids = [int(c.split()[2]) for c in calls if c.startswith("simulate") and "gait_sessions" not in c]
-        assert pids, f"no scene simulation had started: {calls}"
-        for pid in pids:
-            assert stopped_within(pid, 5.0), f"simulator {pid} still running 5 s after the pipeline stopped"
+        p, calls = run(d, 2, fail_scene="court")
+        assert p.returncode == 0, p.stdout
+        assert re.search(r"^simulate_court +FAILED \(exit 4", p.stdout, re.M), p.stdout
+        slams = sorted(c.split(None, 1)[1] for c in calls if c.startswith("slam"))
+        assert slams == sorted(f"corridor {m}" for m in MODES), calls
+        for m in MODES:
+            assert re.search(rf"^slam_court_{m.replace('+', '_')} +not available: simulate_court did not finish$",
+                             p.stdout, re.M), p.stdout
 
 
 def test_jobs_must_be_a_positive_integer():

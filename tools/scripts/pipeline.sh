@@ -35,10 +35,9 @@ step() {  # step NAME CMD...  (its line is printed whole when it ends: steps may
   fi
 }
 skip() { printf '%-28s %s\n' "$1" "not available: $2"; echo "$1 not-available" >> "$SUMMARY"; }
-# Every executable here runs on one thread (training: `threads: 1`; vins_slam: the models on one
-# thread), so independent steps run side by side, one per core: the scenes are simulated while
-# the models train, and the scenario runs go in lanes. Each run still has a core to itself, so
-# the runtime it reports is one core's. VINS_DEMO_JOBS overrides (1: one step after another).
+# vins_simulate and vins_slam run on one thread each (vins_slam: the models on one thread), so the
+# scenes' simulations and runs go side by side in lanes, one per core; each run has a core to
+# itself, so the runtime it reports is one core's. VINS_DEMO_JOBS overrides (1: one after another).
 JOBS="${VINS_DEMO_JOBS:-$(nproc 2>/dev/null || echo 1)}"
 [ "$JOBS" -ge 1 ] 2>/dev/null || { echo "pipeline: VINS_DEMO_JOBS must be a positive integer, got '$JOBS'" >&2; exit 2; }
 
@@ -51,26 +50,6 @@ echo "== data: simulate gait sessions, build the dataset"
 step simulate_sessions "$BIN/vins_simulate" --scenario "$GAIT_SCENARIO" --out "$OUT/sessions" --seed "$SEED"
 step build_dataset "$BIN/vins_dataset" --config "$ROOT/configs/dataset.yaml" --recordings "$OUT/sessions" \
   --out "$OUT/dataset.h5" --metrics "$OUT/metrics/dataset.json"
-
-# The scenes do not depend on the models: with a second core they are simulated while the models train.
-simulate_scenes() {
-  local scene cfg
-  for scene in $SCENES; do
-    cfg="$ROOT/configs/sim/$scene.yaml"
-    [ -f "$cfg" ] || { skip "scene_$scene" "no $cfg"; continue; }
-    rm -f "$OUT/scenes/$scene/.simulated"
-    step "simulate_$scene" "$BIN/vins_simulate" --scenario "$cfg" --out "$OUT/scenes/$scene" --seed "$SEED" \
-      && : > "$OUT/scenes/$scene/.simulated" || true
-  done
-}
-SIM_PID=""
-# A step that stops the pipeline (set -e) stops the simulations beside it too: they run as a
-# process group of their own (set -m), so the group goes, the simulator with it.
-trap '[ -z "$SIM_PID" ] || kill -- -"$SIM_PID" 2>/dev/null || true' EXIT
-if have vins_slam; then
-  echo "== scenarios: simulated$( [ "$JOBS" -ge 2 ] && echo " beside the training" )"
-  if [ "$JOBS" -ge 2 ]; then set -m; simulate_scenes & SIM_PID=$!; set +m; else simulate_scenes; fi
-fi
 
 echo "== train and export"
 if have vins_train_classifier; then
@@ -106,32 +85,49 @@ else skip vins_route "vins_zupt or route scenario not built"; fi
 
 echo "== scenarios: LINS alone and with VINS"
 if have vins_slam; then
-  [ -n "$SIM_PID" ] && wait "$SIM_PID"
-  # Every (scene, mode) run, then its evaluation; run j goes to lane j % JOBS.
-  runs=()
-  for scene in $SCENES; do
-    [ -f "$OUT/scenes/$scene/.simulated" ] || { skip "slam_$scene" "simulate_$scene did not finish"; continue; }
-    for mode in lins lins+vins lins+foot; do runs+=("$scene $mode"); done
-  done
+  # One queue: the scenes' simulations first, then every (scene, mode) run and its evaluation. Each
+  # of the JOBS lanes takes the next job no lane has taken (mkdir is atomic); a run first waits
+  # for its scene's simulation, which a lane took before any run was taken, so nothing deadlocks.
+  # (Not beside the training: OpenBLAS's threads wait on a busy core, and training took twice as
+  # long beside a simulation.)
+  jobs_=()
+  for scene in $SCENES; do jobs_+=("simulate $scene -"); done
+  for scene in $SCENES; do for mode in lins lins+vins lins+foot; do jobs_+=("slam $scene $mode"); done; done
+  claims="$OUT/logs/.claims"
+  rm -rf "$claims"; mkdir -p "$claims"
+  simulate_scene() {  # writes .done when it ends, and .simulated too when it worked
+    local cfg="$ROOT/configs/sim/$1.yaml" dir="$OUT/scenes/$1"
+    mkdir -p "$dir"; rm -f "$dir/.done" "$dir/.simulated"
+    if [ ! -f "$cfg" ]; then skip "simulate_$1" "no $cfg"
+    elif step "simulate_$1" "$BIN/vins_simulate" --scenario "$cfg" --out "$dir" --seed "$SEED"; then : > "$dir/.simulated"
+    fi
+    : > "$dir/.done"
+  }
+  scenario_run() {  # scenario_run SCENE MODE
+    local cfg="$ROOT/configs/sim/$1.yaml" dir="$OUT/scenes/$1" name="${1}_${2//+/_}" seq run
+    while [ ! -f "$dir/.done" ]; do sleep 1; done
+    [ -f "$dir/.simulated" ] || { skip "slam_$name" "simulate_$1 did not finish"; return 0; }
+    seq="$(ls "$dir"/*.h5 | head -1)"
+    run="$OUT/runs/$1/${2//+/_}"
+    step "slam_$name" "$BIN/vins_slam" --sequence "$seq" --config "$ROOT/configs/slam.yaml" \
+      --mode "$2" --models "$OUT/models" --out "$run" --metrics "$run/slam.json" || true
+    # A run that failed (e.g. LINS diverging in the court) still wrote its trajectory up to the
+    # failure; it is evaluated over that part, and slam.json says it failed.
+    if have vins_eval && [ -s "$run/trajectory.tum" ]; then
+      step "eval_$name" "$BIN/vins_eval" --estimate "$run/trajectory.tum" --truth "$run/truth.tum" \
+        --scene "$cfg" --map "$run/map.pcd" --metrics "$run/eval.json" || true
+    fi
+  }
   scenario_lane() {
-    local j scene mode cfg seq run
-    for ((j = $1; j < ${#runs[@]}; j += JOBS)); do
-      read -r scene mode <<< "${runs[$j]}"
-      cfg="$ROOT/configs/sim/$scene.yaml"
-      seq="$(ls "$OUT/scenes/$scene"/*.h5 | head -1)"
-      run="$OUT/runs/$scene/${mode//+/_}"
-      step "slam_${scene}_${mode//+/_}" "$BIN/vins_slam" --sequence "$seq" --config "$ROOT/configs/slam.yaml" \
-        --mode "$mode" --models "$OUT/models" --out "$run" --metrics "$run/slam.json" || true
-      # A run that failed (e.g. LINS diverging in the court) still wrote its trajectory up to the
-      # failure; it is evaluated over that part, and slam.json says it failed.
-      if have vins_eval && [ -s "$run/trajectory.tum" ]; then
-        step "eval_${scene}_${mode//+/_}" "$BIN/vins_eval" --estimate "$run/trajectory.tum" --truth "$run/truth.tum" \
-          --scene "$cfg" --map "$run/map.pcd" --metrics "$run/eval.json" || true
-      fi
+    local j kind scene mode
+    for ((j = 0; j < ${#jobs_[@]}; ++j)); do
+      mkdir "$claims/$j" 2>/dev/null || continue
+      read -r kind scene mode <<< "${jobs_[$j]}"
+      if [ "$kind" = simulate ]; then simulate_scene "$scene"; else scenario_run "$scene" "$mode"; fi
     done
   }
   pids=()
-  for ((lane = 0; lane < JOBS; ++lane)); do scenario_lane "$lane" & pids+=($!); done
+  for ((lane = 0; lane < JOBS; ++lane)); do scenario_lane & pids+=($!); done
   for pid in "${pids[@]}"; do wait "$pid"; done
 else skip scenarios "vins_slam not built"; fi
 
