@@ -40,15 +40,11 @@ MODES = ["lins", "lins+vins", "lins+foot"]
 
 
 def _pin_blas_kernel():
-    """The demo's OpenBLAS kernel (tools/scripts/pipeline.sh), not the one the CPU would pick (README "Fusion")."""
-    if os.uname().machine != "x86_64":
-        return
-    try:
-        with open("/proc/cpuinfo") as f:
-            if " avx2" in f.read():
-                os.environ.setdefault("OPENBLAS_CORETYPE", "Haswell")
-    except OSError:
-        pass
+    """The demo's OpenBLAS kernel (tools/scripts/blas_kernel.sh), not the one the CPU would pick (README "Fusion")."""
+    kernel = subprocess.run(["bash", os.path.join(SRC, "tools", "scripts", "blas_kernel.sh")],
+                            stdout=subprocess.PIPE, text=True, check=True).stdout.strip()
+    if kernel:
+        os.environ["OPENBLAS_CORETYPE"] = kernel
 
 
 _pin_blas_kernel()

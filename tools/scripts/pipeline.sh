@@ -6,13 +6,9 @@ set -euo pipefail
 BIN="$1"; OUT="$2"; START="$3"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 SEED="${VINS_DEMO_SEED:-1}"
-# OpenBLAS picks its kernels by CPU and each kernel rounds differently, so the same training
-# gave different models on two machines (README "Fusion": an AVX-512 EPYC picked "Cooperlake").
-# With the kernel pinned to Haswell's (any x86-64 CPU with AVX2 runs it), that EPYC trained the
-# very models the earlier machine had. Set OPENBLAS_CORETYPE yourself to override.
-if [ "$(uname -m)" = x86_64 ] && grep -qw avx2 /proc/cpuinfo 2>/dev/null; then
-  export OPENBLAS_CORETYPE="${OPENBLAS_CORETYPE:-Haswell}"
-fi
+# OpenBLAS's kernel pinned, so that every machine trains the same models (blas_kernel.sh).
+OPENBLAS_CORETYPE="$(bash "$ROOT/tools/scripts/blas_kernel.sh")"
+if [ -n "$OPENBLAS_CORETYPE" ]; then export OPENBLAS_CORETYPE; else unset OPENBLAS_CORETYPE; fi
 echo "== OpenBLAS kernel: ${OPENBLAS_CORETYPE:-chosen by the CPU}"
 mkdir -p "$OUT"/{logs,metrics,models,scenes,runs}
 SUMMARY="$OUT/summary.txt"
