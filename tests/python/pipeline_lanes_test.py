@@ -19,7 +19,7 @@ MODES = ["lins", "lins+vins", "lins+foot"]
 SIMULATE = r"""#!/bin/bash
 out=""; scen=""
 while (($#)); do case "$1" in --out) out="$2"; shift;; --scenario) scen="$2";; esac; shift; done
-echo "simulate $(basename "$scen" .yaml) $$" >> "$STUB_LOG"
+echo "simulate $(basename "$scen" .yaml)" >> "$STUB_LOG"
 case "$scen" in *gait_sessions*) exit 0;; esac
 # The court takes longer: with two lanes, the other lane reaches the court's runs while it is simulated.
 case "$scen" in *court*) sleep 1.5;; *) sleep 0.2;; esac
@@ -64,6 +64,7 @@ def check_every_step_once(jobs):
         assert sorted(sims) == sorted(["gait_sessions"] + SCENES), calls
         slams = sorted(c.split(None, 1)[1] for c in calls if c.startswith("slam"))
         assert slams == sorted(f"{s} {m}" for s in SCENES for m in MODES), calls
+        assert not os.path.exists(os.path.join(d, "out", "logs", ".claims")), "the lanes' claims were left behind"
         # Whole lines: a step's name and its outcome on one line, never two steps' text mixed.
         for s in SCENES:
             assert re.search(rf"^simulate_{s} +ok \(\d+ s\)$", p.stdout, re.M), p.stdout

@@ -125,6 +125,7 @@ if have vins_slam; then
   pids=()
   for ((lane = 0; lane < JOBS; ++lane)); do scenario_lane & pids+=($!); done
   for pid in "${pids[@]}"; do wait "$pid"; done
+  rm -rf "$claims"
 else skip scenarios "vins_slam not built"; fi
 
 echo "== virtual foot IMU and gait timelines for the report"
