@@ -3,11 +3,14 @@ executables that only record what they were asked to do, so it takes seconds, no
 - with one lane and with two, every scene is simulated once and every (scene, mode) run happens once,
   after its scene's simulation, and every step's line is printed whole;
 - a scene whose simulation fails has its runs reported as not available; the other scenes run;
+- so does a scene whose simulation's lane was killed: the runs do not wait for it, and the pipeline
+  ends with exit code 1 saying a lane stopped;
 - a VINS_DEMO_JOBS that is not a positive integer is refused with exit code 2, naming it."""
 import os
 import re
 import subprocess
 import tempfile
+import time
 
 SRC = os.environ.get("VINS_SOURCE_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 PIPELINE = os.path.join(SRC, "tools", "scripts", "pipeline.sh")
@@ -24,6 +27,8 @@ case "$scen" in *gait_sessions*) exit 0;; esac
 # The court takes longer: with two lanes, the other lane reaches the court's runs while it is simulated.
 case "$scen" in *court*) sleep 1.5;; *) sleep 0.2;; esac
 [ "$(basename "$scen" .yaml)" = "$STUB_FAIL_SCENE" ] && exit 4
+# A lane killed mid-simulation (its shell is this stub's parent), as a kill or the OOM killer would.
+[ "$(basename "$scen" .yaml)" = "$STUB_KILL_SCENE" ] && kill -9 "$PPID"
 mkdir -p "$out" && : > "$out/sequence.h5"
 """
 SLAM = r"""#!/bin/bash
@@ -45,11 +50,11 @@ def make_bin(root):
     return b
 
 
-def run(root, jobs, fail_scene=""):
+def run(root, jobs, fail_scene="", kill_scene=""):
     b = make_bin(root)
     log = os.path.join(root, "stub.log")
     env = dict(os.environ, VINS_DEMO_JOBS=str(jobs), VINS_DEMO_SCENES=" ".join(SCENES), STUB_LOG=log,
-               STUB_FAIL_SCENE=fail_scene)
+               STUB_FAIL_SCENE=fail_scene, STUB_KILL_SCENE=kill_scene)
     p = subprocess.run(["bash", PIPELINE, b, os.path.join(root, "out"), "0"], env=env,
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
     calls = open(log).read().splitlines() if os.path.exists(log) else []
@@ -87,6 +92,22 @@ def test_a_scene_that_was_not_simulated_is_not_run():
         for m in MODES:
             assert re.search(rf"^slam_court_{m.replace('+', '_')} +not available: simulate_court did not finish$",
                              p.stdout, re.M), p.stdout
+
+
+def test_a_lane_killed_mid_simulation_is_not_waited_for():
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.monotonic()
+        p, calls = run(d, 2, kill_scene="court")
+        elapsed = time.monotonic() - t0
+        # The other lane did everything else, reported the court's runs, and the pipeline said so.
+        assert p.returncode == 1, p.stdout
+        assert "a lane stopped early (exit 137)" in p.stdout, p.stdout
+        slams = sorted(c.split(None, 1)[1] for c in calls if c.startswith("slam"))
+        assert slams == sorted(f"corridor {m}" for m in MODES), calls
+        for m in MODES:
+            assert re.search(rf"^slam_court_{m.replace('+', '_')} +not available: simulate_court did not finish$",
+                             p.stdout, re.M), p.stdout
+        assert elapsed < 30, f"the pipeline waited {elapsed:.0f} s for a lane that was gone"
 
 
 def test_jobs_must_be_a_positive_integer():

@@ -12,6 +12,7 @@ if [ -n "$OPENBLAS_CORETYPE" ]; then export OPENBLAS_CORETYPE; else unset OPENBL
 echo "== OpenBLAS kernel: ${OPENBLAS_CORETYPE:-chosen by the CPU}"
 mkdir -p "$OUT"/{logs,metrics,models,scenes,runs}
 SUMMARY="$OUT/summary.txt"
+lanes_failed=0
 : > "$SUMMARY"
 
 have() { [ -x "$BIN/$1" ]; }
@@ -87,7 +88,8 @@ if have vins_slam; then
   # (Not beside the training: OpenBLAS's threads wait on a busy core, and training took twice as
   # long beside a simulation.)
   jobs_=()
-  for scene in $SCENES; do jobs_+=("simulate $scene -"); done
+  declare -A sim_job=()  # scene -> the index of its simulation in the queue
+  for scene in $SCENES; do sim_job[$scene]=${#jobs_[@]}; jobs_+=("simulate $scene -"); done
   for scene in $SCENES; do for mode in lins lins+vins lins+foot; do jobs_+=("slam $scene $mode"); done; done
   claims="$OUT/logs/.claims"
   rm -rf "$claims"; mkdir -p "$claims"
@@ -101,7 +103,15 @@ if have vins_slam; then
   }
   scenario_run() {  # scenario_run SCENE MODE
     local cfg="$ROOT/configs/sim/$1.yaml" dir="$OUT/scenes/$1" name="${1}_${2//+/_}" seq run
-    while [ ! -f "$dir/.done" ]; do sleep 1; done
+    # The lane that took the simulation left its PID in the claim; if that lane is gone and the
+    # simulation never ended (the lane was killed, or its shell stopped on an error), do not wait.
+    local lane_pid="$claims/${sim_job[$1]}/lane"
+    while [ ! -f "$dir/.done" ]; do
+      if [ -f "$lane_pid" ] && ! kill -0 "$(cat "$lane_pid")" 2>/dev/null; then
+        [ -f "$dir/.done" ] || break
+      fi
+      sleep 1
+    done
     [ -f "$dir/.simulated" ] || { skip "slam_$name" "simulate_$1 did not finish"; return 0; }
     seq="$(ls "$dir"/*.h5 | head -1)"
     run="$OUT/runs/$1/${2//+/_}"
@@ -118,13 +128,16 @@ if have vins_slam; then
     local j kind scene mode
     for ((j = 0; j < ${#jobs_[@]}; ++j)); do
       mkdir "$claims/$j" 2>/dev/null || continue
+      echo "$BASHPID" > "$claims/$j/lane.tmp" && mv "$claims/$j/lane.tmp" "$claims/$j/lane"  # whole or not at all
       read -r kind scene mode <<< "${jobs_[$j]}"
       if [ "$kind" = simulate ]; then simulate_scene "$scene"; else scenario_run "$scene" "$mode"; fi
     done
   }
   pids=()
   for ((lane = 0; lane < JOBS; ++lane)); do scenario_lane & pids+=($!); done
-  for pid in "${pids[@]}"; do wait "$pid"; done
+  for pid in "${pids[@]}"; do
+    wait "$pid" || { echo "pipeline: a lane stopped early (exit $?): its job and any it had not taken yet did not run"; lanes_failed=1; }
+  done
   rm -rf "$claims"
 else skip scenarios "vins_slam not built"; fi
 
@@ -141,3 +154,4 @@ echo
 cat "$OUT/report/summary.txt" 2>/dev/null || true
 echo
 echo "demo: wall time $(( $(date +%s) - START )) s; report: $OUT/report/index.html"
+[ "$lanes_failed" = 0 ] || { echo "demo: a lane of the scenario runs stopped early (above)" >&2; exit 1; }
