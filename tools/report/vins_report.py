@@ -45,7 +45,8 @@ GAIT_COLOR = {"walk": "#4c72b0", "run": "#c44e52", "uphill": "#55a868", "downhil
 PAPER = {
     "classifier_accuracy": 0.976,
     "corridor_relative_error_pct": {"lins": 46.0, "lins_vins": 15.0},
-    "campus_mean_error_m": "≈1.1–1.2",  # the paper's campus loop, both modes
+    # §4.3 as printed: "VINS-assisted LINS ... 1.20 m", "the LINS method ... 1.08 m".
+    "campus_mean_error_m": {"lins": 1.08, "lins_vins": 1.20},
     "campus_map_rmse_m": {"lins": 0.116, "lins_vins": 0.0933},
     "table2_acc_m": (0.046, 0.072),
     "table2_acc_s": (0.088, 0.121),
@@ -591,7 +592,8 @@ def section_scene_tables(rep, run, runs):
          fmt(PAPER["corridor_relative_error_pct"]["lins_vins"], 0, " %")] +
         [cell("corridor", m, "relative_error_pct", 1, 1.0, " %") for m in MODES],
         ["court", "ATE", "–", "–"] + [cell("court", m, "ate_rmse_m", 2, 1.0, " m") for m in MODES],
-        ["campus", "mean position error", html.escape(PAPER["campus_mean_error_m"] + " m"), html.escape(PAPER["campus_mean_error_m"] + " m")] +
+        ["campus", "mean position error", fmt(PAPER["campus_mean_error_m"]["lins"], 2, " m"),
+         fmt(PAPER["campus_mean_error_m"]["lins_vins"], 2, " m")] +
         [cell("campus", m, "mean_position_error_m", 2, 1.0, " m") for m in MODES],
         ["campus", "map RMSE", fmt(PAPER["campus_map_rmse_m"]["lins"] * 100, 1, " cm"),
          fmt(PAPER["campus_map_rmse_m"]["lins_vins"] * 100, 2, " cm")] +
