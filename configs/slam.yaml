@@ -84,6 +84,10 @@ lins:
     degenerate_noise: remapped   # ... those the update dropped the LiDAR along (remapped, or held by VINS), not every
                                  # direction eq. 2 flagged (flagged). Campus lins, seeds 1-5, map RMSE: 6.95 / 4.94 /
                                  # 3.32 / 3.80 / 4.95 cm against 7.37 / 5.01 / 3.74 / 6.27 / 4.90 (README "LINS" item 8)
+    degenerate_error: white      # that noise per step independent (white); bias: one bias of degenerate_bias_rel
+                                 # per stretch of such steps (README "LINS" item 8: better where VINS acts, mixed
+                                 # for LINS alone, not shipped)
+    degenerate_bias_rel: 0.05    # bias only: the stretch's error is 5 % of its length
     loop_sigma_pos_m: 0.05       # [m] loop edge
     loop_sigma_yaw_deg: 0.2      # [deg]
   levelling:                     # README "LINS" item 9: the finished run rotated so that its own gravity points down

@@ -225,6 +225,47 @@ TEST(LoopClosure, DisabledOrTooYoungSearchesNothing) {
   noise.degenerate_noise = "weak";
   EXPECT_NE(noise.Validate().find("loop_closure.degenerate_noise"), std::string::npos);
   EXPECT_NE(noise.Validate().find("'weak'"), std::string::npos);
+  noise.degenerate_noise = "remapped";
+  noise.degenerate_error = "pink";
+  EXPECT_NE(noise.Validate().find("loop_closure.degenerate_error"), std::string::npos);
+  noise.degenerate_error = "bias";
+  noise.degenerate_bias_rel = -0.1;
+  EXPECT_NE(noise.Validate().find("loop_closure.degenerate_bias_rel"), std::string::npos);
+}
+
+// The odometry edge's extra noise where the LiDAR gave a direction up. White: each step on its
+// own, (sigma_rel * step)^2. Bias: a stretch of length L gets (b L)^2 in all, whatever its steps;
+// a step the LiDAR held throughout ends the stretch, and a step dropped on half its scans counts
+// half its length.
+TEST(LoopClosure, DegenerateStepNoiseIsWhitePerStepOrOneBiasPerStretch) {
+  const Eigen::Vector3d u = Eigen::Vector3d(1, 1, 0).normalized();
+  const Eigen::Matrix3d D = u * u.transpose();
+  LoopClosureConfig white;
+  double run = 0;
+  EXPECT_TRUE(DegenerateStepCovariance(white, D, 0.8, run).isApprox(std::pow(0.3 * 0.8, 2) * D));
+  EXPECT_EQ(run, 0.0);
+
+  LoopClosureConfig bias;
+  bias.degenerate_error = "bias";
+  bias.degenerate_bias_rel = 0.05;
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  run = 0;
+  for (int k = 0; k < 25; ++k) sum += DegenerateStepCovariance(bias, D, 0.8, run);  // 20 m dropped
+  EXPECT_NEAR(run, 20.0, 1e-12);
+  EXPECT_TRUE(sum.isApprox(std::pow(0.05 * 20.0, 2) * D, 1e-12)) << sum;
+  // Later steps of a stretch are noisier than its first: the bias has had longer to act.
+  double r2 = 0;
+  const double first = u.dot(DegenerateStepCovariance(bias, D, 0.8, r2) * u);
+  EXPECT_GT(u.dot(DegenerateStepCovariance(bias, D, 0.8, run) * u), 10 * first);
+  // Held throughout: no extra noise, and the next stretch starts again from nothing.
+  EXPECT_TRUE(DegenerateStepCovariance(bias, Eigen::Matrix3d::Zero(), 0.8, run).isZero());
+  EXPECT_EQ(run, 0.0);
+  EXPECT_NEAR(u.dot(DegenerateStepCovariance(bias, D, 0.8, run) * u), first, 1e-15);
+  // Dropped on half the scans: half the step's length, along the same direction.
+  run = 0;
+  const Eigen::Matrix3d half = DegenerateStepCovariance(bias, 0.5 * D, 0.8, run);
+  EXPECT_NEAR(run, 0.4, 1e-12);
+  EXPECT_TRUE(half.isApprox(std::pow(0.05 * 0.4, 2) * D, 1e-12)) << half;
 }
 
 }  // namespace

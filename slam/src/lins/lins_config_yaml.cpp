@@ -141,6 +141,8 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     l.Read("odom_sigma_yaw_deg", q.odom_sigma_yaw_deg);
     l.Read("degenerate_sigma_rel", q.degenerate_sigma_rel);
     l.Read("degenerate_noise", q.degenerate_noise);
+    l.Read("degenerate_error", q.degenerate_error);
+    l.Read("degenerate_bias_rel", q.degenerate_bias_rel);
     l.Read("loop_sigma_pos_m", q.loop_sigma_pos_m);
     l.Read("loop_sigma_yaw_deg", q.loop_sigma_yaw_deg);
     l.Finish();

@@ -443,7 +443,7 @@ bool LinsOdometry::AddToMaps(const FeatureSet& f, const std::vector<std::vector<
     // The step since the last keyframe, noisy along the directions the LiDAR did not hold meanwhile.
     const double step = (x_.p_w - T_w_last_kf_.translation()).norm();
     const Eigen::Matrix3d D_mean = scans_since_kf_ > 0 ? (degenerate_sum_ / scans_since_kf_).eval() : Eigen::Matrix3d::Zero().eval();
-    const Eigen::Matrix3d step_cov = std::pow(cfg_.loop_closure.degenerate_sigma_rel * step, 2) * D_mean;
+    const Eigen::Matrix3d step_cov = DegenerateStepCovariance(cfg_.loop_closure, D_mean, step, dropped_run_m_);
     Eigen::Isometry3d C;
     closed = loop_->AddKeyframe(x_.t, x_.T_w_b(), std::move(eb), std::move(pb), std::move(mb), &C, step_cov);
     degenerate_sum_.setZero();

@@ -109,9 +109,31 @@ std::string LoopClosureConfig::Validate() const {
   if (!(degenerate_sigma_rel >= 0)) return "loop_closure.degenerate_sigma_rel: must be >= 0";
   if (degenerate_noise != "flagged" && degenerate_noise != "remapped")
     return "loop_closure.degenerate_noise: must be flagged or remapped, got '" + degenerate_noise + "'";
+  if (degenerate_error != "white" && degenerate_error != "bias")
+    return "loop_closure.degenerate_error: must be white or bias, got '" + degenerate_error + "'";
+  if (!(degenerate_bias_rel >= 0)) return "loop_closure.degenerate_bias_rel: must be >= 0";
   if (!(loop_sigma_pos_m > 0)) return "loop_closure.loop_sigma_pos_m: must be > 0";
   if (!(loop_sigma_yaw_deg > 0)) return "loop_closure.loop_sigma_yaw_deg: must be > 0";
   return "";
+}
+
+Eigen::Matrix3d DegenerateStepCovariance(const LoopClosureConfig& cfg, const Eigen::Matrix3d& D_mean, double step_m,
+                                         double& run_m) {
+  if (cfg.degenerate_error == "white") return std::pow(cfg.degenerate_sigma_rel * step_m, 2) * D_mean;
+  // Bias: the share of the step taken with a direction dropped is s = step * lambda_max(D_mean);
+  // the stretch's variance after it is (b (l + s))^2, so this step adds b^2 ((l + s)^2 - l^2)
+  // along the dropped directions (D_mean / lambda_max: their projector, weighted by how often).
+  const double lam = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (D_mean + D_mean.transpose()),
+                                                                    Eigen::EigenvaluesOnly)
+                         .eigenvalues()(2);
+  if (!(lam > 1e-9)) {
+    run_m = 0;  // the LiDAR held every direction throughout: the stretch is over
+    return Eigen::Matrix3d::Zero();
+  }
+  const double s = step_m * lam, b = cfg.degenerate_bias_rel;
+  const Eigen::Matrix3d cov = b * b * (2 * run_m + s) * s * (D_mean / lam);
+  run_m += s;
+  return cov;
 }
 
 LoopClosure::LoopClosure(const LoopClosureConfig& cfg) : cfg_(cfg), spill_(std::tmpfile()) {

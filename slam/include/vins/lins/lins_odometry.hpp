@@ -225,6 +225,7 @@ class LinsOdometry {
   } gravity_split_;
   void MaybeReleaseGravitySplit();
   int scans_since_kf_ = 0;
+  double dropped_run_m_ = 0;  ///< loop closure's bias model: dropped distance of the current stretch [m]
 };
 
 /// Feeds `imu` to `lins` from sample `next` up to and including the first sample after

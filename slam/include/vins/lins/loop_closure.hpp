@@ -60,10 +60,26 @@ struct LoopClosureConfig {
   /// LiDAR's information: solution remapping, and the directions VINS held). A flagged direction
   /// the LiDAR still held keeps the ordinary noise.
   std::string degenerate_noise = "remapped";
+  /// How that error grows along a stretch of such steps: "white" (each step independent, the
+  /// variance (degenerate_sigma_rel * step)^2, so a stretch of length L gets ~ 0.09 * step * L) or
+  /// "bias" (the IMU's or VINS's error there is a bias: the stretch's error is
+  /// degenerate_bias_rel * L, so its variance (degenerate_bias_rel * L)^2 is spread over its steps
+  /// as (2 l + s) s degenerate_bias_rel^2, l the dropped distance before the step, s the step's;
+  /// a step the LiDAR held throughout ends the stretch). See DegenerateStepCovariance.
+  std::string degenerate_error = "white";
+  double degenerate_bias_rel = 0.05;
   double loop_sigma_pos_m = 0.05;    ///< [m] loop edge
   double loop_sigma_yaw_deg = 0.2;   ///< [deg]
   std::string Validate() const;      ///< "" or "loop_closure.<key>: why"
 };
+
+/// The extra covariance (world frame) of an odometry step of length `step_m` along the directions
+/// the LiDAR did not hold during it: `D_mean` is the mean over the step's scans of their
+/// projectors onto those directions (eigenvalues in [0, 1]; zero: held throughout). `run_m`
+/// (bias model) is the dropped distance of the stretch so far; it is updated (reset to 0 by a
+/// step the LiDAR held throughout).
+Eigen::Matrix3d DegenerateStepCovariance(const LoopClosureConfig& cfg, const Eigen::Matrix3d& D_mean, double step_m,
+                                         double& run_m);
 
 /// One accepted (or, for the log, rejected) closure.
 struct LoopEvent {
