@@ -82,7 +82,9 @@ def fake_run(root, corridor_vins_rel=4.0):
         for k, mode in enumerate(("lins", "lins_vins", "lins_foot")):
             d = os.path.join(root, "runs", scene, mode)
             tum(os.path.join(d, "truth.tum"), t, truth)
-            tum(os.path.join(d, "trajectory.tum"), t, truth + np.outer(0.02 * (3 - k) * t, [0, 1, 0]))
+            # The campus's runs stay within centimetres (its top view then gets the magnified panel).
+            drift = 0.002 if scene == "campus" else 0.02
+            tum(os.path.join(d, "trajectory.tum"), t, truth + np.outer(drift * (3 - k) * t, [0, 1, 0]))
             pts = [[x, y, z] for x in np.arange(0, 20, 2.0) for y in (-1.2, 1.2) for z in (0.0, 1.5)]
             (pcd_binary if mode == "lins_vins" else pcd_ascii)(os.path.join(d, "map.pcd"), pts)
             write(os.path.join(d, "scans.csv"),
@@ -149,9 +151,20 @@ def check_readers(tmp):
     assert np.allclose(d, [0, 2.5, 5.0]) and np.allclose(e, 1.0), (d, e)
 
 
+def check_error_magnification():
+    """The top view's second panel: errors drawn at ~4 % of the extent, in 1-2-5 steps, only when small."""
+    import vins_report
+    assert vins_report.error_magnification(120.0, 0.3) == 10    # 16 -> 10
+    assert vins_report.error_magnification(120.0, 0.02) == 200  # 240 -> 200
+    assert vins_report.error_magnification(120.0, 0.9) == 5     # 5.3 -> 5
+    assert vins_report.error_magnification(100.0, 5.0) is None  # visible as it is
+    assert vins_report.error_magnification(100.0, 0.0) is None and vins_report.error_magnification(0.0, 1.0) is None
+
+
 def main():
     with tempfile.TemporaryDirectory(prefix="report-test-") as tmp:
         check_readers(tmp)
+        check_error_magnification()
         run = os.path.join(tmp, "run")
         fake_run(run, corridor_vins_rel=4.0)
         out = os.path.join(tmp, "report")
@@ -180,6 +193,9 @@ def main():
         assert "classified = true" in open(os.path.join(out, "summary.txt")).read()
         assert "class=\"missing\"" in page  # e.g. no dataset metrics: said, not faked
         assert "campus: no classified windows (VINS never switched on" in page
+        # Errors of centimetres over 20 m: the campus's top view adds truth + 5 x error (0.117 m max).
+        assert re.search(r"campus: trajectories, top view[^<]*Right: truth \+ 5 ×", page), "magnified panel"
+        assert not re.search(r"corridor: trajectories, top view[^<]*Right: truth", page)
         assert "gait timeline of campus" not in page  # a classifier that never ran is not a missing figure
 
         # Flip: corridor relative error with VINS 6 % -> the 5 % bar fails, the third-of-LINS bar still passes.

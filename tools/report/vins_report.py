@@ -648,9 +648,21 @@ def _failed(r):
     return sl.get("status") == "failed"
 
 
+def error_magnification(extent_m, max_error_m, share=0.04, at_least=5):
+    """The factor (1, 2 or 5 times a power of ten) that draws the largest position error at about
+    `share` of the plot's extent; None when the errors are visible as they are (below `at_least`)."""
+    if not (max_error_m > 0) or not (extent_m > 0):
+        return None
+    k = share * extent_m / max_error_m
+    if k < at_least:
+        return None
+    p = 10 ** math.floor(math.log10(k))
+    return max(m * p for m in (1, 2, 5) if m * p <= k)
+
+
 def fig_trajectories(rep, run, runs, scene):
-    fig, ax = plt.subplots(figsize=(7, 5))
-    truth, drawn, online_drawn = None, False, False
+    ests = {}
+    truth = None
     for mode in MODES:
         r = runs.get(scene, {}).get(mode)
         if r is None:
@@ -658,6 +670,27 @@ def fig_trajectories(rep, run, runs, scene):
         est = load_tum(os.path.join(r["dir"], "trajectory.tum"))
         if truth is None:
             truth = load_tum(os.path.join(r["dir"], "truth.tum"))
+        if est is not None:
+            ests[mode] = (r, est)
+    # Where every run stays within a few decimetres of a long path, the top view shows one line:
+    # a second panel draws truth + k (estimate - truth), so the shape of each run's error shows.
+    errors = {}
+    if truth is not None and len(truth) > 1:
+        for mode, (r, est) in ests.items():
+            tt = np.stack([np.interp(est[:, 0], truth[:, 0], truth[:, c]) for c in (1, 2)], axis=1)
+            errors[mode] = (tt, est[:, 1:3] - tt)
+    k = None
+    if errors:
+        extent = float(np.ptp(truth[:, 1:3], axis=0).max())
+        k = error_magnification(extent, max(float(np.abs(e).max()) for _, e in errors.values()))
+    if k is None:
+        fig, ax = plt.subplots(figsize=(7, 5))
+        axes = [ax]
+    else:
+        fig, axes = plt.subplots(1, 2, figsize=(13, 5))
+        ax = axes[0]
+    drawn, online_drawn = False, False
+    for mode, (r, est) in ests.items():
         if est is not None:
             ax.plot(est[:, 1], est[:, 2], lw=1.2, color=MODE_COLOR[mode], label=MODE_LABEL[mode])
             closures = (((r.get("slam") or {}).get("loop_closure")) or {}).get("closures", 0)
@@ -675,11 +708,22 @@ def fig_trajectories(rep, run, runs, scene):
         plt.close(fig)
         rep.miss(f"{scene}: trajectories", "no readable trajectory.tum")
         return
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("x m")
-    ax.set_ylabel("y m")
-    ax.legend(fontsize=8)
+    if k is not None:
+        mag = axes[1]
+        mag.plot(truth[:, 1], truth[:, 2], "k--", lw=1, label="truth")
+        for mode, (tt, e) in errors.items():
+            mag.plot(tt[:, 0] + k * e[:, 0], tt[:, 1] + k * e[:, 1], lw=1.0, color=MODE_COLOR[mode],
+                     label=MODE_LABEL[mode])
+        mag.set_title(f"horizontal error × {k:g}", fontsize=9)
+    for a in axes:
+        a.set_aspect("equal", adjustable="datalim")
+        a.set_xlabel("x m")
+        a.set_ylabel("y m")
+        a.legend(fontsize=8)
     note = " Dotted: the online estimate before loop closure moved it." if online_drawn else ""
+    if k is not None:
+        note += (f" Right: truth + {k:g} × (estimate − truth) at each pose, so that errors of a few "
+                 f"decimetres show (the axes are the truth's metres).")
     rep.fig(fig, f"traj_{scene}.png", f"{scene}: trajectories, top view (× where a run failed).{note}")
 
 
