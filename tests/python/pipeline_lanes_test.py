@@ -1,7 +1,8 @@
 """tools/scripts/pipeline.sh runs independent steps side by side (VINS_DEMO_JOBS): checked with stub
 executables that only record what they were asked to do, so it takes seconds, not the demo's minutes.
 - with one lane and with two, every scene is simulated once and every (scene, mode) run happens once,
-  after its scene's simulation, and every step's line is printed whole;
+  after its scene's simulation, and is evaluated once (lins+vins with its per-point map errors), and
+  every step's line is printed whole;
 - a scene whose simulation fails has its runs reported as not available; the other scenes run;
 - so does a scene whose simulation's lane was killed: the runs do not wait for it, and the pipeline
   ends with exit code 1 saying a lane stopped;
@@ -32,16 +33,25 @@ case "$scen" in *court*) sleep 1.5;; *) sleep 0.2;; esac
 mkdir -p "$out" && : > "$out/sequence.h5"
 """
 SLAM = r"""#!/bin/bash
-seq=""; mode=""
-while (($#)); do case "$1" in --sequence) seq="$2"; shift;; --mode) mode="$2"; shift;; esac; shift; done
+seq=""; mode=""; out=""
+while (($#)); do case "$1" in --sequence) seq="$2"; shift;; --mode) mode="$2"; shift;; --out) out="$2"; shift;; esac; shift; done
 [ -f "$seq" ] || { echo "no sequence $seq" >&2; exit 1; }
 echo "slam $(basename "$(dirname "$seq")") $mode" >> "$STUB_LOG"
+mkdir -p "$out" && echo "0 0 0 0 0 0 0 1" > "$out/trajectory.tum"
+"""
+# vins_eval logs the run it evaluated (scene/mode from --estimate's path) and whether it was asked
+# for the per-point map errors.
+EVAL = r"""#!/bin/bash
+est=""; errs=no
+while (($#)); do case "$1" in --estimate) est="$2"; shift;; --map-errors) errs=yes; shift;; esac; shift; done
+run="$(dirname "$est")"
+echo "eval $(basename "$(dirname "$run")") $(basename "$run") $errs" >> "$STUB_LOG"
 """
 OK = "#!/bin/bash\nexit 0\n"
 def make_bin(root):
     b = os.path.join(root, "bin")
     os.makedirs(b)
-    for name, text in {"vins_simulate": SIMULATE, "vins_slam": SLAM, "vins_dataset": OK,
+    for name, text in {"vins_simulate": SIMULATE, "vins_slam": SLAM, "vins_eval": EVAL, "vins_dataset": OK,
                        "vins_train_classifier": OK}.items():
         p = os.path.join(b, name)
         with open(p, "w") as f:
@@ -69,6 +79,10 @@ def check_every_step_once(jobs):
         assert sorted(sims) == sorted(["gait_sessions"] + SCENES), calls
         slams = sorted(c.split(None, 1)[1] for c in calls if c.startswith("slam"))
         assert slams == sorted(f"{s} {m}" for s in SCENES for m in MODES), calls
+        # Every run is evaluated once; only lins+vins (the map-RMSE bar's mode) keeps its map errors.
+        evals = sorted(c.split(None, 1)[1] for c in calls if c.startswith("eval"))
+        assert evals == sorted(f"{s} {m.replace('+', '_')} {'yes' if m == 'lins+vins' else 'no'}"
+                               for s in SCENES for m in MODES), calls
         assert not os.path.exists(os.path.join(d, "out", "logs", ".claims")), "the lanes' claims were left behind"
         # Whole lines: a step's name and its outcome on one line, never two steps' text mixed.
         for s in SCENES:

@@ -87,6 +87,9 @@ def fake_run(root, corridor_vins_rel=4.0):
             tum(os.path.join(d, "trajectory.tum"), t, truth + np.outer(drift * (3 - k) * t, [0, 1, 0]))
             pts = [[x, y, z] for x in np.arange(0, 20, 2.0) for y in (-1.2, 1.2) for z in (0.0, 1.5)]
             (pcd_binary if mode == "lins_vins" else pcd_ascii)(os.path.join(d, "map.pcd"), pts)
+            if mode == "lins_vins":  # vins_eval --map-errors: x,y,z,d_m per evaluated point
+                write(os.path.join(d, "map_errors.csv"), "x,y,z,d_m\n" +
+                      "".join(f"{p[0]},{p[1]},{p[2]},{0.01 * (1 + i % 7)}\n" for i, p in enumerate(pts)))
             write(os.path.join(d, "scans.csv"),
                   "t,ms,eig_F0,eig_F1,eig_F2,degenerate,status,vins_active\n" +
                   "".join(f"{a:.2f},5.0,{10 + a:.1f},200,300,{int(a < 10)},tracking,{int(a < 10)}\n" for a in t))
@@ -171,7 +174,8 @@ def main():
         page, bars = run_report(run, out)
         figs = ["confusion.png", "gait_timeline_sessions.png", "gait_timeline_scenes.png"] + [f"virtual_imu_{g}.png" for g in GAITS]
         for scene in ("corridor", "court", "campus"):
-            figs += [f"traj_{scene}.png", f"error_distance_{scene}.png", f"map_{scene}.png", f"degeneracy_{scene}.png"]
+            figs += [f"traj_{scene}.png", f"error_distance_{scene}.png", f"map_{scene}.png", f"map_error_{scene}.png",
+                     f"degeneracy_{scene}.png"]
         for f in figs:
             p = os.path.join(out, f)
             assert os.path.exists(p) and os.path.getsize(p) > 2000, f"figure {f} not written"
@@ -203,6 +207,8 @@ def main():
         os.remove(os.path.join(run2, "runs", "court", "lins", "eval.json"))  # -> n/a, not a verdict
         with open(os.path.join(run2, "runs", "campus", "lins_foot", "map.pcd"), "w") as f:
             f.write("not a pcd\n")
+        with open(os.path.join(run2, "runs", "campus", "lins_vins", "map_errors.csv"), "w") as f:
+            f.write("x,y,z,d_m\n1,2,three,0.1\n")
         os.remove(os.path.join(run2, "runs", "corridor", "lins_foot", "trajectory.tum"))
         for scene, mode in [(s, m) for s in ("corridor", "court", "campus") for m in ("lins", "lins_vins", "lins_foot")]:
             d = os.path.join(run2, "runs", scene, mode)
@@ -217,6 +223,8 @@ def main():
         assert verdict(page2, "corridor_rel_third") == "PASS"
         assert verdict(page2, "court_ate_half") == "n/a"
         assert re.search(r"missing: campus LINS \+ real foot IMU: map", page2), "broken PCD not said"
+        assert re.search(r"missing: campus LINS \+ VINS \(virtual foot\): map errors", page2), "broken map errors"
+        assert not os.path.exists(os.path.join(out2, "map_error_campus.png"))
         assert re.search(r"missing: corridor LINS \+ real foot IMU: error over distance", page2)
         assert os.path.exists(os.path.join(out2, "map_campus.png"))  # the other modes still drawn
         assert "missing: corridor: degeneracy eigenvalues" in page2 and "missing: court: trajectories" in page2

@@ -826,6 +826,45 @@ def fig_map(rep, run, runs, scene, max_points=60000):
             "height), with the true trajectory; the view is the truth's extent plus a margin, the same for every mode.")
 
 
+def fig_map_error(rep, run, runs, scene, mode="lins_vins", clip_cm=20.0):
+    """Where the map is wrong: the points vins_eval --map-errors evaluated, coloured by their
+    distance to the true surfaces (the map-RMSE bar's mode)."""
+    r = runs.get(scene, {}).get(mode)
+    if r is None:
+        return
+    path = os.path.join(r["dir"], "map_errors.csv")
+    try:
+        a = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except (OSError, ValueError) as e:
+        rep.miss(f"{scene} {MODE_LABEL[mode]}: map errors", f"{path}: {e.__class__.__name__}")
+        return
+    if a.shape[0] == 0 or a.shape[1] != 4:
+        rep.miss(f"{scene} {MODE_LABEL[mode]}: map errors", f"{path}: no x,y,z,d_m rows")
+        return
+    truth = load_tum(os.path.join(r["dir"], "truth.tum"))
+    d_cm = 100.0 * a[:, 3]
+    o = np.argsort(d_cm)  # the worst points drawn last, on top
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    sc = ax.scatter(a[o, 0], a[o, 1], c=np.minimum(d_cm[o], clip_cm), s=0.2, cmap="magma_r", vmin=0, vmax=clip_cm,
+                    rasterized=True, linewidths=0)
+    if truth is not None:
+        ax.plot(truth[:, 1], truth[:, 2], color="c", lw=0.8, label="true trajectory")
+        lo, hi = truth[:, 1:3].min(axis=0), truth[:, 1:3].max(axis=0)
+        margin = max(15.0, 0.15 * float(np.max(hi - lo)))
+        ax.set_xlim(lo[0] - margin, hi[0] + margin)
+        ax.set_ylim(lo[1] - margin, hi[1] + margin)
+        ax.legend(fontsize=7, loc="upper left")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x m")
+    ax.set_ylabel("y m")
+    rmse = float(np.sqrt(np.mean(d_cm ** 2)))
+    ax.set_title(f"{MODE_LABEL[mode]}: map RMSE {rmse:.2f} cm over {len(d_cm)} points", fontsize=9)
+    fig.colorbar(sc, ax=ax, shrink=0.8, label=f"distance to the true surface, cm (clipped at {clip_cm:g})")
+    rep.fig(fig, f"map_error_{scene}.png",
+            f"{scene}: where the {MODE_LABEL[mode]} map is wrong — the points `vins_eval --map-errors` evaluated "
+            f"(every k-th of map.pcd), coloured by their distance to the true scene surfaces.")
+
+
 def fig_degeneracy(rep, run, runs, scene):
     r = runs.get(scene, {}).get("lins_vins")
     s = load_csv(os.path.join(r["dir"], "scans.csv")) if r else None
@@ -863,7 +902,7 @@ def section_scene_figures(rep, run, runs):
                 sl = runs[scene][mode]["slam"]
                 rep.p(f"{MODE_LABEL[mode]} failed after {sl.get('scans', '?')} of {sl.get('scans_in_sequence', '?')} "
                       f"scans: {sl.get('failure_reason', '')}; its curves end there.")
-        for f in (fig_trajectories, fig_error_over_distance, fig_map, fig_degeneracy):
+        for f in (fig_trajectories, fig_error_over_distance, fig_map, fig_map_error, fig_degeneracy):
             guarded(rep, f"{scene}: {f.__name__[4:].replace('_', ' ')}", f, rep, run, runs, scene)
 
 

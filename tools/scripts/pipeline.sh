@@ -119,9 +119,12 @@ if have vins_slam; then
       --mode "$2" --models "$OUT/models" --out "$run" --metrics "$run/slam.json" || true
     # A run that failed (e.g. LINS diverging in the court) still wrote its trajectory up to the
     # failure; it is evaluated over that part, and slam.json says it failed.
+    # The map-RMSE bar's mode also keeps its per-point errors, for the report's map-error view.
+    local map_errors=()
+    [ "$2" = lins+vins ] && map_errors=(--map-errors "$run/map_errors.csv")
     if have vins_eval && [ -s "$run/trajectory.tum" ]; then
       step "eval_$name" "$BIN/vins_eval" --estimate "$run/trajectory.tum" --truth "$run/truth.tum" \
-        --scene "$cfg" --map "$run/map.pcd" --metrics "$run/eval.json" || true
+        --scene "$cfg" --map "$run/map.pcd" --metrics "$run/eval.json" "${map_errors[@]}" || true
     fi
   }
   scenario_lane() {
