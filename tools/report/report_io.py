@@ -135,7 +135,7 @@ def interp_positions(truth, t):
     return out
 
 
-def _matched(est, truth):
+def matched_positions(est, truth):
     """(truth, estimate) positions at the estimate's times inside the truth's span, the truth
     interpolated (as vins_eval does); None for fewer than 2."""
     g = interp_positions(truth, est[:, 0])
@@ -151,7 +151,7 @@ def error_over_distance(est, truth):
     """(travelled m, horizontal error m) at the estimate's poses inside the truth's span:
     travelled = cumulative 3D path length of the matched truth, error = |p_est,xy - p_true,xy|
     unaligned (a run starts at the true pose)."""
-    m = _matched(est, truth)
+    m = matched_positions(est, truth)
     if m is None:
         return None, None
     g, e = m
@@ -185,7 +185,7 @@ def error_over_distance_aligned(est, truth, align_m=0.8):
     origin moved onto the truth's and its heading turned onto the truth's at the first sample
     align_m from the start (a foot VINS has no absolute heading); travelled is horizontal, as
     vins_zupt's distance_m."""
-    m = _matched(est, truth)
+    m = matched_positions(est, truth)
     if m is None:
         return None, None
     g, e = m[0][:, :2], m[1][:, :2]

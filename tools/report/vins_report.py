@@ -33,7 +33,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from report_io import (GAITS, Recording, error_over_distance, error_over_distance_aligned,  # noqa: E402
-                       load_csv, load_json, load_tum, read_pcd, route_truth)
+                       load_csv, load_json, load_tum, matched_positions, read_pcd, route_truth)
 
 SCENES = ["corridor", "court", "campus"]
 MODES = ["lins", "lins_vins", "lins_foot"]
@@ -648,6 +648,12 @@ def _failed(r):
     return sl.get("status") == "failed"
 
 
+def with_margin(lo, hi):
+    """A top view's bounds: [lo, hi] (xy) grown by 15 m or 15 % of its larger side, whichever is more."""
+    margin = max(15.0, 0.15 * float(np.max(hi - lo)))
+    return lo - margin, hi + margin
+
+
 def error_magnification(extent_m, max_error_m, share=0.04, at_least=5):
     """The factor (1, 2 or 5 times a power of ten) that draws the largest position error at about
     `share` of the plot's extent; None when the errors are visible as they are (below `at_least`)."""
@@ -674,11 +680,12 @@ def fig_trajectories(rep, run, runs, scene):
             ests[mode] = (r, est)
     # Where every run stays within a few decimetres of a long path, the top view shows one line:
     # a second panel draws truth + k (estimate - truth), so the shape of each run's error shows.
-    errors = {}
-    if truth is not None and len(truth) > 1:
+    errors = {}  # mode -> (true xy, estimate - truth xy) at the poses inside the truth's span
+    if truth is not None:
         for mode, (r, est) in ests.items():
-            tt = np.stack([np.interp(est[:, 0], truth[:, 0], truth[:, c]) for c in (1, 2)], axis=1)
-            errors[mode] = (tt, est[:, 1:3] - tt)
+            m = matched_positions(est, truth)
+            if m is not None:
+                errors[mode] = (m[0][:, :2], m[1][:, :2] - m[0][:, :2])
     k = None
     if errors:
         extent = float(np.ptp(truth[:, 1:3], axis=0).max())
@@ -689,22 +696,20 @@ def fig_trajectories(rep, run, runs, scene):
     else:
         fig, axes = plt.subplots(1, 2, figsize=(13, 5))
         ax = axes[0]
-    drawn, online_drawn = False, False
+    online_drawn = False
     for mode, (r, est) in ests.items():
-        if est is not None:
-            ax.plot(est[:, 1], est[:, 2], lw=1.2, color=MODE_COLOR[mode], label=MODE_LABEL[mode])
-            closures = (((r.get("slam") or {}).get("loop_closure")) or {}).get("closures", 0)
-            online = load_tum(os.path.join(r["dir"], "trajectory_online.tum")) if closures else None
-            if online is not None:  # what the run estimated before its loop closures moved it
-                ax.plot(online[:, 1], online[:, 2], lw=0.7, ls=":", color=MODE_COLOR[mode])
-                online_drawn = True
-            if _failed(r):
-                ax.plot(est[-1, 1], est[-1, 2], "x", color=MODE_COLOR[mode], ms=10, mew=2)
-                ax.annotate("failed", (est[-1, 1], est[-1, 2]), fontsize=8, color=MODE_COLOR[mode])
-            drawn = True
+        ax.plot(est[:, 1], est[:, 2], lw=1.2, color=MODE_COLOR[mode], label=MODE_LABEL[mode])
+        closures = (((r.get("slam") or {}).get("loop_closure")) or {}).get("closures", 0)
+        online = load_tum(os.path.join(r["dir"], "trajectory_online.tum")) if closures else None
+        if online is not None:  # what the run estimated before its loop closures moved it
+            ax.plot(online[:, 1], online[:, 2], lw=0.7, ls=":", color=MODE_COLOR[mode])
+            online_drawn = True
+        if _failed(r):
+            ax.plot(est[-1, 1], est[-1, 2], "x", color=MODE_COLOR[mode], ms=10, mew=2)
+            ax.annotate("failed", (est[-1, 1], est[-1, 2]), fontsize=8, color=MODE_COLOR[mode])
     if truth is not None:
         ax.plot(truth[:, 1], truth[:, 2], "k--", lw=1, label="truth")
-    if not drawn:
+    if not ests:
         plt.close(fig)
         rep.miss(f"{scene}: trajectories", "no readable trajectory.tum")
         return
@@ -789,8 +794,7 @@ def fig_map(rep, run, runs, scene, max_points=60000):
         lo, hi = truth[:, 1:3].min(axis=0), truth[:, 1:3].max(axis=0)
     else:  # no truth: the first map's central 98 %
         lo, hi = np.percentile(maps[0][1][:, :2], 1, axis=0), np.percentile(maps[0][1][:, :2], 99, axis=0)
-    margin = max(15.0, 0.15 * float(np.max(hi - lo)))
-    lo, hi = lo - margin, hi + margin
+    lo, hi = with_margin(lo, hi)
     allz = np.concatenate([m[1][:, 2] for m in maps])
     zlo, zhi = np.percentile(allz, 2), np.percentile(allz, 98)
     aspect = (hi[1] - lo[1]) / max(hi[0] - lo[0], 1e-6)
@@ -849,10 +853,9 @@ def fig_map_error(rep, run, runs, scene, mode="lins_vins", clip_cm=20.0):
                     rasterized=True, linewidths=0)
     if truth is not None:
         ax.plot(truth[:, 1], truth[:, 2], color="c", lw=0.8, label="true trajectory")
-        lo, hi = truth[:, 1:3].min(axis=0), truth[:, 1:3].max(axis=0)
-        margin = max(15.0, 0.15 * float(np.max(hi - lo)))
-        ax.set_xlim(lo[0] - margin, hi[0] + margin)
-        ax.set_ylim(lo[1] - margin, hi[1] + margin)
+        lo, hi = with_margin(truth[:, 1:3].min(axis=0), truth[:, 1:3].max(axis=0))  # as fig_map's view
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
         ax.legend(fontsize=7, loc="upper left")
     ax.set_aspect("equal")
     ax.set_xlabel("x m")
