@@ -9,6 +9,12 @@ lins:
     acc_bias_walk: 2.0e-4        # [m/s^2/sqrt(s)]
     gyro_bias_walk: 2.0e-5       # [rad/s/sqrt(s)]
     gravity_mps2: 9.80665
+    samples: point               # a sample is the rate at its time, linear in between (a MEMS IMU samples its
+                                 # low-passed signal); interval: held over the next interval, half a period late
+    delay_s: 3.5e-3              # [s] the samples lag the motion by the IMU's low-pass: BMI088 gyro at ODR 200 Hz,
+                                 # 64 Hz -3 dB (datasheet); a 2nd-order low-pass delays by sqrt(2)/(2 pi f_c) = 3.5 ms.
+                                 # Measured (README "LINS" item 10): campus lins map RMSE, default seed and seeds 1-9,
+                                 # 2.1-3.9 cm against 3.3-74 cm with interval and 0
     gravity_walk: 2.0e-3         # [m/s^2/sqrt(s)] random walk of g_w: the LiDAR map's level is only as good as
                                  # the odometry that built it, and it wanders against true gravity (shipped lins+vins
                                  # before this key, seeds 1-3, every scene: 5-10 mrad of tilt error vs the truth after

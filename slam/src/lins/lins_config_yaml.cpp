@@ -37,6 +37,8 @@ LinsConfig ParseLinsConfig(YamlMap& m) {
     i.Read("gyro_bias_walk", c.imu.gyro_bias_walk);
     i.Read("gravity_walk", c.imu.gravity_walk);
     i.Read("gravity_mps2", c.gravity_mps2);
+    i.Read("delay_s", c.imu_timing.delay_s);
+    i.Read("samples", c.imu_timing.samples);
     i.Finish();
   }
   {

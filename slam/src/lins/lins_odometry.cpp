@@ -57,8 +57,15 @@ std::string FailureConfig::Validate() const {
   if (!(max_correction_m > 0) || !(max_speed_mps > 0)) return "failure.max_*: must be > 0";
   return "";
 }
+std::string ImuTimingConfig::Validate() const {
+  if (!(delay_s >= 0 && delay_s <= 0.1)) return "imu.delay_s: must be in [0, 0.1] s, got " + std::to_string(delay_s);
+  if (samples != "point" && samples != "interval")
+    return "imu.samples: must be point or interval, got '" + samples + "'";
+  return "";
+}
+
 std::string LinsConfig::Validate() const {
-  for (const std::string& e : {imu.Validate(), init.Validate(), features.Validate(), ieskf.Validate(),
+  for (const std::string& e : {imu.Validate(), imu_timing.Validate(), init.Validate(), features.Validate(), ieskf.Validate(),
                                keyframe.Validate(), degeneracy.Validate(), failure.Validate(),
                                loop_closure.Validate(), levelling.Validate()})
     if (!e.empty()) return e;
@@ -87,9 +94,12 @@ LinsOdometry::LinsOdometry(const LinsConfig& cfg)
 LinsOdometry::~LinsOdometry() = default;
 
 void LinsOdometry::AddImu(const ImuSample& s) {
-  if (!imu_.empty() && !(s.t > imu_.back().t))
+  // Kept on the motion's time line: the sample stamped t measured the motion at t - delay.
+  ImuSample m = s;
+  m.t = s.t - cfg_.imu_timing.delay_s;
+  if (!imu_.empty() && !(m.t > imu_.back().t))
     throw InputError("imu stream", "t", "not increasing at t = " + std::to_string(s.t));
-  imu_.push_back(s);
+  imu_.push_back(m);
 }
 
 void LinsOdometry::Fail(const std::string& why) {
@@ -189,7 +199,10 @@ bool LinsOdometry::TryInitialize(double t_end) {
 }
 
 void LinsOdometry::PropagateTo(double t_end, std::vector<ImuPose>& poses) {
-  // Zero-order hold: the sample at t_k holds on [t_k, t_{k+1}).
+  // interval samples: zero-order hold, the sample at t_k holds on [t_k, t_{k+1}). point samples:
+  // linear between t_k and t_{k+1}, so a step [a, b] inside takes the value at (a + b) / 2 (the
+  // mean of the line over the step); after the last sample it holds.
+  const bool point = cfg_.imu_timing.samples == "point";
   poses.clear();
   auto last_before = [&](double t) {
     auto it = std::upper_bound(imu_.begin(), imu_.end(), t, [](double x, const ImuSample& s) { return x < s.t; });
@@ -200,13 +213,20 @@ void LinsOdometry::PropagateTo(double t_end, std::vector<ImuPose>& poses) {
   auto record = [&](const ImuSample& s) {
     poses.push_back({x_.t, x_.R_w_b, x_.p_w, x_.v_w, x_.R_w_b * (s.acc - x_.ba) + x_.g_w, s.gyro - x_.bg});
   };
+  auto value_over = [&](std::vector<ImuSample>::const_iterator k, double a, double b) -> ImuSample {
+    const auto k1 = k + 1;
+    if (!point || k1 == imu_.end() || !(k1->t > k->t)) return *k;
+    const double u = std::clamp((0.5 * (a + b) - k->t) / (k1->t - k->t), 0.0, 1.0);
+    return ImuSample{0.5 * (a + b), (1 - u) * k->acc + u * k1->acc, (1 - u) * k->gyro + u * k1->gyro};
+  };
   while (x_.t < t_end - 1e-9) {
     const auto next = it + 1;
     const double t_next = next == imu_.end() ? t_end : std::min(t_end, next->t);
     const double dt = t_next - x_.t;
     if (dt > 1e-9) {
-      record(*it);
-      x_ = Propagate(x_, it->acc, it->gyro, dt, &F);
+      const ImuSample s = value_over(it, x_.t, t_next);
+      record(s);
+      x_ = Propagate(x_, s.acc, s.gyro, dt, &F);
       P_ = F * P_ * F.transpose() + ProcessNoise(cfg_.imu, dt);
     }
     x_.t = t_next;
@@ -600,11 +620,12 @@ ScanResult LinsOdometry::ProcessScan(const RawScan& scan) {
 }
 
 bool FeedImuThrough(LinsOdometry& lins, const ImuStream& imu, Eigen::Index& next, double t_end) {
-  while (next < imu.size() && (next == 0 || imu.t[next - 1] <= t_end)) {
+  const double t_stamp_end = t_end + lins.config().imu_timing.delay_s;  // on the sample's clock
+  while (next < imu.size() && (next == 0 || imu.t[next - 1] <= t_stamp_end)) {
     lins.AddImu({imu.t[next], imu.acc.row(next).transpose(), imu.gyro.row(next).transpose()});
     ++next;
   }
-  return next > 0 && imu.t[next - 1] >= t_end;
+  return next > 0 && imu.t[next - 1] >= t_stamp_end;
 }
 
 }  // namespace vins::lins

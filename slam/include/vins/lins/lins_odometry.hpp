@@ -98,9 +98,23 @@ struct FailureConfig {
   std::string Validate() const;
 };
 
+/// How the torso IMU's samples relate to the motion they measure (README "LINS", item 10).
+struct ImuTimingConfig {
+  /// [s] the samples lag the motion by this much: the sample stamped t measured the motion at
+  /// t - delay_s. A MEMS IMU's digital low-pass delays its output by its group delay; for a
+  /// 2nd-order low-pass at f_c that is sqrt(2) / (2 pi f_c) at low frequency.
+  double delay_s = 0.0;
+  /// interval: a sample holds over the interval after it (zero-order hold); point: a sample is
+  /// the rate at its time, linear in between, so an interval integrates the value at its
+  /// midpoint. Taking point samples as interval rates lags the motion by half a period.
+  std::string samples = "interval";
+  std::string Validate() const;  ///< "" when valid
+};
+
 struct LinsConfig {
   Eigen::Isometry3d T_b_lidar = Eigen::Isometry3d::Identity();  ///< LiDAR in the torso IMU frame (required)
   ImuNoise imu;
+  ImuTimingConfig imu_timing;  ///< read from the same `imu` section
   double gravity_mps2 = 9.80665;
   InitConfig init;
   FeatureConfig features;
@@ -164,8 +178,9 @@ class LinsOdometry {
  public:
   explicit LinsOdometry(const LinsConfig& cfg);
   ~LinsOdometry();
-  /// IMU samples in increasing time.
+  /// IMU samples in increasing time, stamped on the torso clock (imu.delay_s is taken off here).
   void AddImu(const ImuSample& s);
+  const LinsConfig& config() const { return cfg_; }
   /// Processes one sweep; the IMU must already cover t0 + duration. Throws InputError for a
   /// scan without per-point times or out of order; a failure is reported in the status.
   ScanResult ProcessScan(const RawScan& scan);
@@ -228,9 +243,9 @@ class LinsOdometry {
   double dropped_run_m_ = 0;  ///< loop closure's bias model: dropped distance of the current stretch [m]
 };
 
-/// Feeds `imu` to `lins` from sample `next` up to and including the first sample after
-/// `t_end` (the propagation a sweep ending at t_end needs); advances `next`. Returns false when
-/// the stream ends before t_end.
+/// Feeds `imu` to `lins` from sample `next` up to and including the first sample whose motion
+/// time (stamp - imu.delay_s) is at or after `t_end` (the propagation a sweep ending at t_end
+/// needs); advances `next`. Returns false when the stream ends before that.
 bool FeedImuThrough(LinsOdometry& lins, const ImuStream& imu, Eigen::Index& next, double t_end);
 
 }  // namespace vins::lins
