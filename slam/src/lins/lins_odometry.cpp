@@ -57,16 +57,18 @@ std::string FailureConfig::Validate() const {
   if (!(max_correction_m > 0) || !(max_speed_mps > 0)) return "failure.max_*: must be > 0";
   return "";
 }
+
 std::string ImuTimingConfig::Validate() const {
-  if (!(delay_s >= 0 && delay_s <= 0.1)) return "imu.delay_s: must be in [0, 0.1] s, got " + std::to_string(delay_s);
+  if (!(delay_s >= 0 && delay_s <= 0.1))
+    return "imu.delay_s: must be in [0, 0.1] s, got " + std::to_string(delay_s);
   if (samples != "point" && samples != "interval")
     return "imu.samples: must be point or interval, got '" + samples + "'";
   return "";
 }
 
 std::string LinsConfig::Validate() const {
-  for (const std::string& e : {imu.Validate(), imu_timing.Validate(), init.Validate(), features.Validate(), ieskf.Validate(),
-                               keyframe.Validate(), degeneracy.Validate(), failure.Validate(),
+  for (const std::string& e : {imu.Validate(), imu_timing.Validate(), init.Validate(), features.Validate(),
+                               ieskf.Validate(), keyframe.Validate(), degeneracy.Validate(), failure.Validate(),
                                loop_closure.Validate(), levelling.Validate()})
     if (!e.empty()) return e;
   if (local_map.window_keyframes < 1) return "local_map.window_keyframes: must be >= 1";

@@ -181,7 +181,8 @@ class LinsOdometry {
   /// IMU samples in increasing time, stamped on the torso clock (imu.delay_s is taken off here).
   void AddImu(const ImuSample& s);
   const LinsConfig& config() const { return cfg_; }
-  /// Processes one sweep; the IMU must already cover t0 + duration. Throws InputError for a
+  /// Processes one sweep; the IMU must already cover t0 + duration (in motion time, each sample
+  /// at its stamp - imu.delay_s: FeedImuThrough feeds that much). Throws InputError for a
   /// scan without per-point times or out of order; a failure is reported in the status.
   ScanResult ProcessScan(const RawScan& scan);
   void SetExternalConstraint(ExternalConstraint* c) { external_ = c; }
