@@ -217,7 +217,7 @@ void LinsOdometry::PropagateTo(double t_end, std::vector<ImuPose>& poses) {
   };
   auto value_over = [&](std::vector<ImuSample>::const_iterator k, double a, double b) -> ImuSample {
     const auto k1 = k + 1;
-    if (!point || k1 == imu_.end() || !(k1->t > k->t)) return *k;
+    if (!point || k1 == imu_.end()) return *k;  // AddImu keeps the times strictly increasing
     const double u = std::clamp((0.5 * (a + b) - k->t) / (k1->t - k->t), 0.0, 1.0);
     return ImuSample{0.5 * (a + b), (1 - u) * k->acc + u * k1->acc, (1 - u) * k->gyro + u * k1->gyro};
   };
