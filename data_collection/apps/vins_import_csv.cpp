@@ -23,6 +23,11 @@ Source ParseSource(const std::string& arg) {
 }
 
 vins::ImuStream Load(const Source& s, const vins::CsvImportConfig& cfg, const std::string& role) {
+  if (!cfg.Covers(s.file)) {
+    std::string patterns;
+    for (const std::string& p : cfg.files) patterns += (patterns.empty() ? "" : ", ") + p;
+    throw vins::InputError(s.file, "--" + role, "not a file of this import layout (files: " + patterns + ")");
+  }
   const std::vector<vins::ImuStream> streams = vins::ImportImuCsv(s.file, cfg);
   vins::ImuStream out = vins::PickStream(streams, s.stream, s.file);
   out.clock = role;

@@ -81,6 +81,18 @@ TEST_F(CsvImportTest, MillisecondTimestamps) {
   EXPECT_NEAR(s[0].t(3), 0.03, 1e-12);
 }
 
+TEST_F(CsvImportTest, FilesSayWhichCsvsTheLayoutDescribes) {
+  EXPECT_TRUE(CsvImportConfig{}.Covers("/any/dir/log.csv"));  // default: every CSV
+  const CsvImportConfig c =
+      LoadCsvImportConfig(Write("f.yaml", "files: [robot_torso.csv, 'leg_*.csv']\n"));
+  EXPECT_TRUE(c.Covers((dir_ / "robot_torso.csv").string()));
+  EXPECT_TRUE(c.Covers("leg_03.csv"));
+  EXPECT_FALSE(c.Covers((dir_ / "robot_mocap.csv").string()));
+  EXPECT_FALSE(c.Covers("sub/robot_torso.csv.bak"));
+  const std::string m = Message([&] { LoadCsvImportConfig(Write("e.yaml", "files: []\n")); });
+  EXPECT_NE(m.find("files"), std::string::npos) << m;
+}
+
 TEST_F(CsvImportTest, Errors) {
   const std::string good = "t,acc_x,acc_y,acc_z,gyro_x,gyro_y,gyro_z\n0,0,0,9.8,0,0,0\n0.01,0,0,9.8,0,0,0\n";
   EXPECT_NE(Message([&] { ImportImuCsv((dir_ / "none.csv").string(), {}); }).find("not found"),
@@ -156,8 +168,10 @@ TEST(CsvImportReal, ReadsEveryRealFile) {
     const fs::path cfg_path = fs::path(VINS_SOURCE_DIR) / "configs" / "import" / (layout + ".yaml");
     ASSERT_TRUE(fs::exists(cfg_path)) << "no import config for " << dir.path();
     const CsvImportConfig cfg = LoadCsvImportConfig(cfg_path.string());
+    int covered = 0;
     for (const auto& f : fs::directory_iterator(dir.path())) {
-      if (f.path().extension() != ".csv") continue;
+      if (f.path().extension() != ".csv" || !cfg.Covers(f.path().string())) continue;
+      ++covered;
       SCOPED_TRACE(f.path().string());
       std::vector<ImuStream> streams;
       ASSERT_NO_THROW(streams = ImportImuCsv(f.path().string(), cfg));
@@ -172,8 +186,9 @@ TEST(CsvImportReal, ReadsEveryRealFile) {
       }
       ++files;
     }
+    EXPECT_GT(covered, 0) << cfg_path << " covers no file of " << dir.path();
   }
-  EXPECT_GE(files, 32) << "expected 19 pyshoe + 12 hugadb + 1 go1 files";
+  EXPECT_GE(files, 33) << "expected 19 pyshoe + 12 hugadb + 1 go1_foot + 1 go1_trot files";
 }
 
 }  // namespace

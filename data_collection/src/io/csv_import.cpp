@@ -1,6 +1,9 @@
 #include "vins/data/csv_import.hpp"
 
+#include <fnmatch.h>
+
 #include <cmath>
+#include <filesystem>
 
 #include "vins/common/errors.hpp"
 #include "vins/common/yaml_reader.hpp"
@@ -27,6 +30,7 @@ std::string CsvImportConfig::Validate() const {
   if (time_column.empty() && !(rate_hz > 0))
     return "time.rate_hz: needed (> 0) when there is no time column";
   if (!(rate_hz >= 0)) return "time.rate_hz: must be >= 0";
+  if (files.empty()) return "files: at least one file-name pattern";
   if (streams.empty()) return "streams: at least one stream";
   for (const auto& s : streams) {
     if (s.acc.size() != 3) return "streams." + s.name + ".acc: needs 3 column names";
@@ -39,10 +43,18 @@ std::string CsvImportConfig::Validate() const {
   return "";
 }
 
+bool CsvImportConfig::Covers(const std::string& csv_path) const {
+  const std::string name = std::filesystem::path(csv_path).filename().string();
+  for (const std::string& pattern : files)
+    if (fnmatch(pattern.c_str(), name.c_str(), 0) == 0) return true;
+  return false;
+}
+
 CsvImportConfig LoadCsvImportConfig(const std::string& path) {
   CsvImportConfig c;
   if (path.empty()) return c;
   YamlMap m = YamlMap::LoadFile(path);
+  m.Read("files", c.files);
   YamlMap t = m.Child("time");
   t.Read("column", c.time_column);
   t.Read("units", c.time_units);

@@ -21,6 +21,9 @@ struct CsvStreamLayout {
 };
 
 struct CsvImportConfig {
+  /// File-name patterns (fnmatch, no directory) of the CSV files this layout describes; a folder
+  /// may hold other files (e.g. go1_trot's mocap poses beside its IMU log).
+  std::vector<std::string> files = {"*.csv"};
   std::string time_column = "t";  ///< timestamps; empty: use sample_column / row number + rate
   std::string time_units = "s";   ///< s | ms | us | ns
   std::string sample_column;      ///< sample index column (used when time_column is empty)
@@ -28,6 +31,8 @@ struct CsvImportConfig {
   std::vector<CsvStreamLayout> streams = {CsvStreamLayout{}};
   RecordingReadOptions checks;    ///< drop_duplicate_timestamps, check_acc_units
   std::string Validate() const;   ///< empty if valid, else "field: problem"
+  /// True if the file name (its last path component) matches one of `files`.
+  bool Covers(const std::string& csv_path) const;
 };
 
 /// Parses an import config (strict YAML). An empty path gives the default layout.
