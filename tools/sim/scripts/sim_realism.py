@@ -12,6 +12,15 @@ Compares, with the same statistics computed the same way on both sides:
 - the noise floors (per-axis std over still intervals) of the simulated torso and foot IMUs
   (robot standing at the session start) with the real still periods of pyshoe_vicon/
   (zv_vicon == 1 runs of at least 1 s, MicroStrain 3DM-GX5-25).
+- the torso IMU of a simulated trot (`--torso-sim H5`, e.g. configs/sim/go1_trot_realism.yaml)
+  with the real Go1's own torso IMU of go1_trot/ (issue 24): over the steady trot (first to
+  last touchdown of the front-left foot, 1 s trimmed each end), per-axis std after a 0.5 Hz
+  high-pass, band RMS (0.5-5, 5-20, 20-100 Hz; the norm over the three axes) of acc and gyro,
+  p95 / p99 of the high-passed |acc| and |gyro|, the spread (coefficient of variation) over the
+  front-left touchdowns of the acc 20-100 Hz and gyro 5-40 Hz RMS from 10 ms before to 50 ms
+  after each, stride frequency and stance fraction from the
+  foot forces (real) or the truth contact (simulated). Bar: every torso figure within a
+  factor 1.5 of the real one (`torso.pass`); `--figure PNG` draws the spectra side by side.
 Nothing here feeds back into the simulator: it only reports.
 """
 import argparse
@@ -195,19 +204,210 @@ def sim_stats(paths):
     return out
 
 
+TORSO_BANDS = ((0.5, 5.0), (5.0, 20.0), (20.0, 100.0))
+TORSO_FACTOR = 1.5  # issue 24: every torso figure within a factor 1.5 of the real one
+
+
+def band_pass(x, rate_hz, lo, hi):
+    """Zero-phase FFT band-pass [lo, hi) of each column (mean and linear trend removed first)."""
+    x = np.asarray(x, float)
+    n = len(x)
+    tt = np.arange(n)
+    x = x - np.polyval(np.polyfit(tt, x, 1), tt[:, None]) if x.ndim == 1 else \
+        x - np.stack([np.polyval(np.polyfit(tt, x[:, j], 1), tt) for j in range(x.shape[1])], 1)
+    X = np.fft.rfft(x, axis=0)
+    f = np.fft.rfftfreq(n, 1.0 / rate_hz)
+    X[(f < lo) | (f >= hi)] = 0
+    return np.fft.irfft(X, n=n, axis=0)
+
+
+def touchdowns(t, force_or_contact, is_force, min_gap_s=0.2):
+    """Touchdown times: contact rising edges (force above 30 % of its p10..p90 range), with
+    touchdowns closer than min_gap_s merged (the raw force chatters at contact)."""
+    if is_force:
+        f = np.asarray(force_or_contact, float)
+        lo, hi = np.percentile(f, 10), np.percentile(f, 90)
+        c = f > lo + 0.3 * (hi - lo)
+    else:
+        c = np.asarray(force_or_contact).astype(bool)
+    edges = rising_edges(c)
+    out = []
+    for k in edges:
+        if out and t[k] - out[-1] < min_gap_s:
+            continue
+        out.append(t[k])
+    return np.array(out), c
+
+
+def steady_window(td, trim_s=1.0, max_period_s=0.8):
+    """The longest run of touchdowns less than max_period_s apart, trimmed by trim_s each end."""
+    if len(td) < 3:
+        return None
+    best, start = (0, 0), 0
+    for i in range(1, len(td) + 1):
+        if i == len(td) or td[i] - td[i - 1] > max_period_s:
+            if i - 1 - start > best[1] - best[0]:
+                best = (start, i - 1)
+            start = i
+    a, b = td[best[0]] + trim_s, td[best[1]] - trim_s
+    return (a, b) if b - a > 3.0 else None
+
+
+def torso_figures(t, acc, gyro, rate_hz, window, stride_td, stance):
+    """The torso statistics of issue 24, computed identically for real and simulated data."""
+    m = (t >= window[0]) & (t <= window[1])
+    out = {"window_s": [float(window[0]), float(window[1])], "rate_hz": float(rate_hz)}
+    nyq = 0.5 * rate_hz
+    for name, x in (("acc", acc[m]), ("gyro", gyro[m])):
+        hp = band_pass(x, rate_hz, 0.5, nyq + 1)
+        out[f"{name}_std"] = [float(v) for v in np.std(hp, axis=0)]
+        for lo, hi in TORSO_BANDS:
+            b = band_pass(x, rate_hz, lo, min(hi, nyq + 1))
+            out[f"{name}_band_{lo:g}_{hi:g}_hz"] = float(np.sqrt(np.mean(np.sum(b**2, axis=1))))
+        nrm = np.linalg.norm(hp, axis=1)
+        out[f"{name}_hp_norm_p95"] = float(np.percentile(nrm, 95))
+        out[f"{name}_hp_norm_p99"] = float(np.percentile(nrm, 99))
+    # Impact variability: the band RMS from 10 ms before to 50 ms after each front-left
+    # touchdown (its diagonal partner lands with it), and its spread over the touchdowns.
+    tdw = stride_td[(stride_td >= window[0] + 0.1) & (stride_td <= window[1] - 0.1)]
+    tt = t[m]
+    for name, x, lo, hi in (("acc", acc[m], 20.0, 100.0), ("gyro", gyro[m], 5.0, 40.0)):
+        b = band_pass(x, rate_hz, lo, min(hi, nyq + 1))
+        e = np.array([np.sqrt(np.mean(np.sum(b[(tt >= s0 - 0.01) & (tt < s0 + 0.05)]**2, axis=1)))
+                      for s0 in tdw])
+        out[f"{name}_touchdown_rms_{lo:g}_{hi:g}_hz_cv"] = float(np.std(e) / np.mean(e)) if len(e) > 5 else None
+    tdw = stride_td[(stride_td >= window[0]) & (stride_td <= window[1])]
+    out["stride_frequency_hz"] = float(1.0 / np.median(np.diff(tdw))) if len(tdw) > 2 else None
+    out["stance_fraction"] = float(stance)
+    return out
+
+
+def spectrum(x, rate_hz, seg_s=2.0):
+    """Welch PSD (Hann, 50 % overlap) of each column; returns f, psd [unit^2/Hz]."""
+    n = int(seg_s * rate_hz)
+    w = np.hanning(n)
+    segs = [x[i:i + n] - x[i:i + n].mean(0) for i in range(0, len(x) - n + 1, n // 2)]
+    P = np.mean([np.abs(np.fft.rfft(s * w[:, None], axis=0))**2 for s in segs], axis=0)
+    return np.fft.rfftfreq(n, 1.0 / rate_hz), P * 2 / (rate_hz * np.sum(w**2))
+
+
+def real_go1_trot(real_dir):
+    fn = os.path.join(real_dir, "go1_trot", "go1_trot_torso.csv")
+    if not os.path.exists(fn):
+        return None
+    d = np.genfromtxt(fn, delimiter=",", names=True)
+    t = d["t"]
+    rate = 1.0 / np.median(np.diff(t))
+    acc = np.stack([d["acc_x"], d["acc_y"], d["acc_z"]], 1)
+    gyro = np.stack([d["gyro_x"], d["gyro_y"], d["gyro_z"]], 1)
+    td_fl, _ = touchdowns(t, d["force_fl"], True)
+    window = steady_window(td_fl)
+    stance = []
+    for leg in ("fr", "fl", "rr", "rl"):
+        _, c = touchdowns(t, d["force_" + leg], True)
+        stance.append(c[(t >= window[0]) & (t <= window[1])].mean())
+    fig = torso_figures(t, acc, gyro, rate, window, td_fl, float(np.mean(stance)))
+    fig["file"] = os.path.relpath(fn, real_dir)
+    return fig, (t, acc, gyro, rate, window)
+
+
+def sim_torso(path):
+    import h5py
+
+    with h5py.File(path, "r") as f:
+        t = f["torso/t"][:]
+        acc, gyro = f["torso/acc"][:], f["torso/gyro"][:]
+        rate = float(f["torso"].attrs["rate_hz"])
+        tau = f["truth/tau"][:]
+        contact = f["truth/foot_contact"][:].astype(bool)
+        o = f["truth"].attrs["torso_clock_offset_s"]
+        dr = f["truth"].attrs["torso_clock_drift_ppm"]
+    t_of_tau = (1 + dr * 1e-6) * tau + o  # truth contact on the torso clock
+    td, c = touchdowns(t_of_tau, contact, False)
+    window = steady_window(td)
+    if window is None:
+        raise SystemExit(f"{path}: no steady gait of at least 5 s in the truth contacts")
+    mt = (t_of_tau >= window[0]) & (t_of_tau <= window[1])
+    fig = torso_figures(t, acc, gyro, rate, window, td, float(c[mt].mean()))
+    fig["file"] = os.path.basename(path)
+    return fig, (t, acc, gyro, rate, window)
+
+
+def compare_torso(sim, real, factor=TORSO_FACTOR):
+    rows, ok = {}, True
+    for k, rv in real.items():
+        if k in ("file", "window_s", "rate_hz"):
+            continue
+        sv = sim.get(k)
+        rl = rv if isinstance(rv, list) else [rv]
+        sl = sv if isinstance(sv, list) else [sv]
+        for i, (a, b) in enumerate(zip(sl, rl)):
+            name = k if len(rl) == 1 else f"{k}_{'xyz'[i]}"
+            ratio = a / b if (a is not None and b) else None
+            passed = ratio is not None and 1 / factor <= ratio <= factor
+            ok &= passed
+            rows[name] = {"sim": a, "real": b, "ratio": ratio, "pass": passed}
+    return {"factor": factor, "figures": rows, "pass": bool(ok)}
+
+
+def torso_figure(png, sim_raw, real_raw):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 3, figsize=(13, 6.5), sharex=True)
+    for row, (name, unit) in enumerate((("acc", "(m/s²)²/Hz"), ("gyro", "(rad/s)²/Hz"))):
+        for label, raw, style in (("real Go1 trot", real_raw, "k-"), ("simulated", sim_raw, "C1-")):
+            t, acc, gyro, rate, w = raw
+            m = (t >= w[0]) & (t <= w[1])
+            f, P = spectrum((acc if name == "acc" else gyro)[m], rate)
+            for ax_i in range(3):
+                axes[row, ax_i].semilogy(f, P[:, ax_i], style, lw=0.9, label=label)
+        for ax_i in range(3):
+            ax = axes[row, ax_i]
+            ax.set_title(f"torso {name} {'xyz'[ax_i]}")
+            ax.set_ylabel(unit)
+            ax.set_xlim(0, 100)
+            for lo, _ in TORSO_BANDS[1:]:
+                ax.axvline(lo, color="0.8", lw=0.8)
+            ax.grid(alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel("Hz")
+    axes[0, 0].legend()
+    fig.tight_layout()
+    tmp = png + ".tmp.png"
+    fig.savefig(tmp, dpi=90)
+    os.replace(tmp, png)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sim", nargs="+", required=True, help="simulated recording files or folders")
+    ap.add_argument("--sim", nargs="+", help="simulated recording files or folders (foot IMU, noise floors)")
+    ap.add_argument("--torso-sim", help="simulated trot recording to compare with go1_trot (torso IMU)")
+    ap.add_argument("--figure", help="with --torso-sim: write the spectra side by side to this PNG")
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--real", default=os.path.normpath(os.path.join(here, "../../../../shared/data/real")))
     ap.add_argument("--out", help="also write the JSON here")
     a = ap.parse_args()
-    res = {"simulated": sim_stats(a.sim)}
-    if os.path.isdir(a.real):
+    if not a.sim and not a.torso_sim:
+        ap.error("give --sim and/or --torso-sim")
+    res = {}
+    if a.sim:
+        res["simulated"] = sim_stats(a.sim)
+    if not os.path.isdir(a.real):
+        res["real_skipped"] = f"real data folder not found: {a.real}"
+    elif a.sim:
         res["real_go1_foot"] = real_go1(a.real)
         res["real_pyshoe_still"] = real_pyshoe(a.real)
-    else:
-        res["real_skipped"] = f"real data folder not found: {a.real}"
+    if a.torso_sim and os.path.isdir(a.real):
+        real = real_go1_trot(a.real)
+        if real is None:
+            res["torso_skipped"] = f"no go1_trot/go1_trot_torso.csv under {a.real}"
+        else:
+            sim = sim_torso(a.torso_sim)
+            res["torso"] = {"real": real[0], "sim": sim[0], **compare_torso(sim[0], real[0])}
+            if a.figure:
+                torso_figure(a.figure, sim[1], real[1])
     text = json.dumps(res, indent=2)
     print(text)
     if a.out:

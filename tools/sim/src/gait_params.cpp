@@ -27,6 +27,7 @@ bool GaitParams::IsValid(std::string* why) const {
     return fail("attitude amplitudes must be in [0, 15) deg");
   if (!(sway_amp_m >= 0 && sway_amp_m < 0.05)) return fail("sway_amp_m must be in [0, 0.05)");
   if (!(std::abs(height_offset_m) < 0.1)) return fail("|height_offset_m| must be < 0.1");
+  if (!(grf_flatness >= 0 && grf_flatness <= 1)) return fail("grf_flatness must be in [0, 1]");
   return true;
 }
 

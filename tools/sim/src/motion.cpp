@@ -89,6 +89,7 @@ struct Trajectory::Impl {
   std::vector<double> seg_s;  // [m] arc length at segment starts (ground slope changes there)
   UniformQuintic ground_z, ground_slope;
   std::array<PeriodicTable, kNumGaits> bob;  // Z(phi): torso height per unit stride frequency^2
+  TorsoVibration vibration;  // empty unless opt.torso_vibration has bands
 
   std::vector<GaitSwitch> switches;
   std::vector<FootStride> strides;
@@ -201,6 +202,13 @@ struct Trajectory::Impl {
                               ground_z(s) + robot.stand_height_m + h_off + z_bob);
     // Uphill (slope > 0) raises the nose: a negative rotation about body y.
     out.q_w = Ypr(pp.heading + yaw_osc, -ground_slope(s) + pitch_osc, roll);
+    if (!vibration.empty()) {
+      Eigen::Vector3d dp_b, dtheta_b;
+      vibration.At(tau, &dp_b, &dtheta_b);
+      out.p_w += out.q_w * dp_b;
+      const double angle = dtheta_b.norm();
+      if (angle > 0) out.q_w = out.q_w * Eigen::Quaterniond(Eigen::AngleAxisd(angle, dtheta_b / angle));
+    }
     return out;
   }
 
@@ -304,6 +312,7 @@ struct Trajectory::Impl {
   }
 
   void Build(std::uint64_t seed);
+  void BuildVibration(std::uint64_t seed);
   void BuildStrides();
 };
 
@@ -398,7 +407,7 @@ void Trajectory::Impl::Build(std::uint64_t seed) {
   ground_slope = UniformQuintic(s_lo, ds, th, dth, ddth);
 
   // Vertical bob per gait: the legs' vertical ground-reaction forces per unit body mass
-  // (half-sine over each stance, amplitude A, plus the touchdown impulse J = m_leg v_td / M of
+  // (half-sine over each stance, or flatter by grf_flatness, amplitude A, plus the touchdown impulse J = m_leg v_td / M of
   // the stopped leg over impact_s) minus gravity, integrated twice over one cycle with zero mean.
   // The mean force equals gravity: 4 A (2 D / pi) + 4 J f_ref = g. z(tau) = Z(phi) / f^2.
   for (int gi = 0; gi < kNumGaits; ++gi) {
@@ -417,7 +426,9 @@ void Trajectory::Impl::Build(std::uint64_t seed) {
       double acc = -kGravity;
       for (int l = 0; l < kNumLegs; ++l) {
         const double u = Frac(phi - off_imu + g.leg_phase[l]);
-        if (u < g.duty) acc += A * std::sin(M_PI * u / g.duty);
+        // Half-sine blended with a constant of the same mean (2 / pi) by grf_flatness.
+        if (u < g.duty)
+          acc += A * ((1 - g.grf_flatness) * std::sin(M_PI * u / g.duty) + g.grf_flatness * 2 / M_PI);
         if (u < u_imp) {
           const double x = u / u_imp;
           acc += J * f_ref / u_imp * 6 * x * (1 - x);  // impulse J over impact_s (in phase units)
@@ -436,7 +447,29 @@ void Trajectory::Impl::Build(std::uint64_t seed) {
     for (double x : tab.y) mean += x / kBobNodes;
     for (double& x : tab.y) x -= mean;
   }
+  BuildVibration(seed);  // before the strides: the footholds and swings see the final torso
   BuildStrides();
+}
+
+// Every leg's touchdowns: leg l's stance phase is Frac(phi - phase_imu + phase_l) (the bob
+// table's convention), so it touches down at phi = k + phase_imu - phase_l.
+void Trajectory::Impl::BuildVibration(std::uint64_t seed) {
+  if (!opt.torso_vibration.enabled()) return;
+  const double phi_end = phi_of_tau.y().back();
+  std::vector<double> touchdowns;
+  for (int k = 0; k <= static_cast<int>(std::ceil(phi_end)); ++k) {
+    const double tau_k = TauAtPhase(std::min<double>(k, phi_end));
+    const GaitParams& g = gaits[route.schedule[SegmentAt(std::min(tau_k, t_end))].gait];
+    const double off_imu = g.leg_phase[static_cast<int>(robot.imu_leg)];
+    for (int l = 0; l < kNumLegs; ++l) {
+      const double phi_td = k + Frac(off_imu - g.leg_phase[l]);
+      if (phi_td > phi_end) continue;
+      const double td = TauAtPhase(phi_td);
+      if (td <= t_end) touchdowns.push_back(td);
+    }
+  }
+  vibration = TorsoVibration::Build(opt.torso_vibration, t_end, std::move(touchdowns),
+                                    [this](double tau) { return Envelope(Clamp(tau)); }, seed);
 }
 
 void Trajectory::Impl::BuildStrides() {
@@ -503,6 +536,8 @@ bool MotionOptions::IsValid(std::string* why) const {
   if (!(speed_variation >= 0 && speed_variation < 0.5)) return fail("speed_variation must be in [0, 0.5)");
   if (!(speed_variation_period_s > 1)) return fail("speed_variation_period_s must be > 1");
   if (!(grid_dt_s > 1e-4 && grid_dt_s <= 0.02)) return fail("grid_dt_s must be in (1e-4, 0.02]");
+  std::string vib;
+  if (!torso_vibration.IsValid(&vib)) return fail("torso_vibration." + vib);
   return true;
 }
 

@@ -59,8 +59,39 @@ RobotGeometry ParseRobot(YamlMap m) {
   return r;
 }
 
+TorsoVibrationParams ParseTorsoVibration(YamlMap m) {
+  TorsoVibrationParams v;
+  for (YamlMap& b : m.ChildList("bands")) {
+    VibrationBand band;
+    const std::vector<double> hz = b.RequireNumbers("hz", 2);
+    band.lo_hz = hz[0];
+    band.hi_hz = hz[1];
+    std::vector<double> x;
+    if (b.ReadNumbers("acc_rms_mps2", 3, x)) band.acc_rms_mps2 = Eigen::Vector3d(x[0], x[1], x[2]);
+    if (b.ReadNumbers("gyro_rms_rads", 3, x)) band.gyro_rms_rads = Eigen::Vector3d(x[0], x[1], x[2]);
+    b.Read("bursts", band.bursts);
+    b.Finish();
+    v.bands.push_back(band);
+  }
+  m.Read("burst_floor", v.burst_floor);
+  m.Read("burst_peak", v.burst_peak);
+  m.Read("burst_delay_s", v.burst_delay_s);
+  m.Read("burst_width_s", v.burst_width_s);
+  m.Read("burst_log_std", v.burst_log_std);
+  m.Read("grid_rate_hz", v.grid_rate_hz);
+  m.Finish();
+  std::string why;
+  if (!v.IsValid(&why)) {
+    const auto colon = why.find(':');
+    const std::string key = colon == std::string::npos ? "" : why.substr(0, colon);
+    throw InputError(m.file(), m.KeyPath(key), colon == std::string::npos ? why : why.substr(colon + 2));
+  }
+  return v;
+}
+
 MotionOptions ParseMotion(YamlMap m) {
   MotionOptions o;
+  if (m.Has("torso_vibration")) o.torso_vibration = ParseTorsoVibration(m.Child("torso_vibration"));
   m.Read("turn_radius_m", o.turn_radius_m);
   m.Read("transition_s", o.transition_s);
   m.Read("ramp_s", o.ramp_s);
@@ -93,6 +124,7 @@ void ParseGait(YamlMap m, GaitParams& g) {
   m.Read("yaw_amp_deg", g.yaw_amp_deg);
   m.Read("sway_amp_m", g.sway_amp_m);
   m.Read("height_offset_m", g.height_offset_m);
+  m.Read("grf_flatness", g.grf_flatness);
   m.Finish();
   std::string why;
   if (!g.IsValid(&why)) throw InputError(m.file(), m.KeyPath(""), why);

@@ -28,6 +28,10 @@ struct GaitParams {
   double yaw_amp_deg = 0.8;           ///< [deg] torso yaw oscillation (at the stride frequency)
   double sway_amp_m = 0.006;          ///< [m] lateral torso sway (at the stride frequency)
   double height_offset_m = 0.0;       ///< [m] torso height change w.r.t. standing (crouch < 0)
+  /// [-] shape of each leg's vertical ground-reaction force over its stance: 0 a half-sine,
+  /// 1 constant (same impulse), in between a blend. A controller that spreads the load evenly
+  /// (MPC on a Go1) is flatter than a spring-mass half-sine.
+  double grf_flatness = 0.0;
 
   /// Stride frequency [Hz] at forward speed v [m/s].
   double StrideFrequency(double v_mps) const { return freq_hz_at_rest + freq_hz_per_mps * v_mps; }

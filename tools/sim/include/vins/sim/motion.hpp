@@ -25,6 +25,9 @@
 //   foothold (placed under the hip at mid-stance), the ground stopping the foot within
 //   `impact_s` at touchdown, and a swing with a clearance of `swing_height_m`; the foot IMU
 //   is fixed to the calf (Go1 ball foot), `foot_imu_height_m` above the bottom of the foot.
+// - optionally (MotionOptions::torso_vibration) a random rigid-body vibration of the torso on
+//   top of all that, excited in bursts by every leg's touchdown; the footholds are planned
+//   from the vibrating torso, the stance foot stays where it was put.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -34,6 +37,7 @@
 #include "vins/data/gait.hpp"
 #include "vins/sim/gait_params.hpp"
 #include "vins/sim/robot.hpp"
+#include "vins/sim/torso_vibration.hpp"
 
 namespace vins::sim {
 
@@ -66,6 +70,9 @@ struct MotionOptions {
   double speed_variation = 0.12;     ///< [-] relative amplitude of the slow speed variation
   double speed_variation_period_s = 20.0;  ///< [s] typical period of that variation
   double grid_dt_s = 0.005;          ///< [s] knot spacing of the integrated profiles
+  /// Random torso vibration (stride-to-stride variability, frame vibration, touchdown bursts)
+  /// added to the smooth torso pose; none by default (torso_vibration.hpp).
+  TorsoVibrationParams torso_vibration;
   bool IsValid(std::string* why = nullptr) const;
 };
 

@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""Issue 24's torso realism bar: the simulated Go1 trot (configs/sim/go1_trot_realism.yaml)
+against the real Go1's own torso IMU (../shared/data/real/go1_trot/), every figure of
+tools/sim/scripts/sim_realism.py within a factor 1.5, on the shipped seed and on another one;
+the same motion without the realistic vibration (its bands removed) fails the bar, so the bar
+can fail for the right reason. Bad vibration keys are config errors (exit 2) that name the key.
+Skips with a message where the real data folder is absent."""
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+BUILD = os.environ.get("VINS_BUILD_DIR", "build")
+SRC = os.environ.get("VINS_SOURCE_DIR", ".")
+REAL = os.environ.get("VINS_REAL_DATA_DIR", os.path.join(SRC, "../shared/data/real"))
+EXE = os.path.join(BUILD, "bin", "vins_simulate")
+SCRIPT = os.path.join(SRC, "tools/sim/scripts/sim_realism.py")
+SCENARIO = os.path.join(SRC, "configs/sim/go1_trot_realism.yaml")
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def simulate(scenario, out, seed=None):
+    cmd = [EXE, "--scenario", scenario, "--out", out] + (["--seed", str(seed)] if seed is not None else [])
+    return subprocess.run(cmd, capture_output=True, text=True)
+
+
+def realism(h5, figure=None):
+    cmd = [sys.executable, SCRIPT, "--torso-sim", h5, "--real", REAL] + (["--figure", figure] if figure else [])
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    check(r.returncode == 0, f"sim_realism.py rc {r.returncode}: {r.stderr[-500:]}")
+    return json.loads(r.stdout)["torso"] if r.returncode == 0 else None
+
+
+def failing(t):
+    return sorted(k for k, v in t["figures"].items() if not v["pass"])
+
+
+def main():
+    if not os.path.isfile(os.path.join(REAL, "go1_trot", "go1_trot_torso.csv")):
+        print(f"SKIP: real data folder {REAL} (go1_trot) is absent")
+        return 0
+    if not os.path.exists(EXE):
+        print(f"vins_simulate not built at {EXE}")
+        return 1
+    with tempfile.TemporaryDirectory() as tmp:
+        for seed in (None, 5):
+            out = os.path.join(tmp, f"rec_{seed}")
+            r = simulate(SCENARIO, out, seed)
+            check(r.returncode == 0, f"simulate go1_trot_realism seed {seed}: {r.stderr[-500:]}")
+            if r.returncode:
+                continue
+            png = os.path.join(tmp, "spectra.png")
+            t = realism(os.path.join(out, "go1_trot_square.h5"), png if seed is None else None)
+            if t is None:
+                continue
+            for k, v in t["figures"].items():
+                print(f"seed {seed}: {k:28s} sim {v['sim']:.4g} real {v['real']:.4g} ratio {v['ratio']:.2f}")
+            check(t["pass"], f"seed {seed}: torso figures outside x1.5: {failing(t)}")
+            if seed is None:
+                check(os.path.getsize(png) > 10000, "the spectra figure is written")
+
+        # The same motion without the vibration model: the smooth torso misses the bar.
+        text = open(SCENARIO).read()
+        smooth = re.sub(r"\n  torso_vibration:\n(    .*\n)+", "\n", text)
+        check(smooth != text and "\n  torso_vibration:" not in smooth, "vibration block removed for the control")
+        sc = os.path.join(tmp, "smooth.yaml")
+        open(sc, "w").write(smooth)
+        out = os.path.join(tmp, "smooth")
+        r = simulate(sc, out)
+        check(r.returncode == 0, f"simulate smooth control: {r.stderr[-500:]}")
+        if r.returncode == 0:
+            t = realism(os.path.join(out, "go1_trot_square.h5"))
+            if t is not None:
+                bad = failing(t)
+                print("smooth control fails:", bad)
+                check(not t["pass"] and any("20_100" in k for k in bad),
+                      "without vibration the 20-100 Hz figures fail the bar")
+
+        # Unphysical vibration keys: exit 2, the message names the key.
+        for needle, repl, key in (
+                ("hz: [70, 100]", "hz: [70, 300]", "hi_hz"),
+                ("burst_width_s: 0.03", "burst_width_s: -0.03", "burst_width_s"),
+                ("acc_rms_mps2: [0.69, 0.83, 1.66]", "acc_rms_mps2: [-0.69, 0.83, 1.66]", "acc_rms_mps2")):
+            check(needle in text, f"scenario holds '{needle}'")
+            bad_sc = os.path.join(tmp, "bad.yaml")
+            open(bad_sc, "w").write(text.replace(needle, repl))
+            out = os.path.join(tmp, "bad_out")
+            r = simulate(bad_sc, out)
+            check(r.returncode == 2 and key in r.stderr and "torso_vibration" in r.stderr,
+                  f"{repl}: rc {r.returncode}, {r.stderr[-300:]}")
+            check(not os.path.exists(os.path.join(out, "go1_trot_square.h5")), f"{repl}: no output")
+    print(f"sim_realism_test: {len(failures)} check(s) failed" if failures else "sim_realism_test: ok")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
