@@ -2,8 +2,9 @@
 """Issue 24's torso realism bar: the simulated Go1 trot (configs/sim/go1_trot_realism.yaml)
 against the real Go1's own torso IMU (../shared/data/real/go1_trot/), every figure of
 tools/sim/scripts/sim_realism.py within a factor 1.5, on the shipped seed and on another one;
-the same motion without the realistic vibration (its bands removed) fails the bar, so the bar
-can fail for the right reason. Bad vibration keys are config errors (exit 2) that name the key.
+the same motion without the realistic vibration (removed from a copy of the Go1 profile) fails
+the bar, so the bar can fail for the right reason. Bad vibration keys in the profile are config
+errors (exit 2) that name the file and the key, and so is a missing profile.
 Skips with a message where the real data folder is absent."""
 import json
 import os
@@ -18,6 +19,7 @@ REAL = os.environ.get("VINS_REAL_DATA_DIR", os.path.join(SRC, "../shared/data/re
 EXE = os.path.join(BUILD, "bin", "vins_simulate")
 SCRIPT = os.path.join(SRC, "tools/sim/scripts/sim_realism.py")
 SCENARIO = os.path.join(SRC, "configs/sim/go1_trot_realism.yaml")
+PROFILE = os.path.join(SRC, "configs/sim/profiles/go1.yaml")
 failures = []
 
 
@@ -67,14 +69,23 @@ def main():
             if seed is None:
                 check(os.path.getsize(png) > 10000, "the spectra figure is written")
 
-        # The same motion without the vibration model: the smooth torso misses the bar.
-        text = open(SCENARIO).read()
-        smooth = re.sub(r"\n  torso_vibration:\n(    .*\n)+", "\n", text)
-        check(smooth != text and "\n  torso_vibration:" not in smooth, "vibration block removed for the control")
-        sc = os.path.join(tmp, "smooth.yaml")
-        open(sc, "w").write(smooth)
+        # The same motion without the vibration model (a copy of the profile without it): the
+        # smooth torso misses the bar.
+        profile_text = open(PROFILE).read()
+        smooth = re.sub(r"\n  torso_vibration:\n(    .*\n|      .*\n)+", "\n", profile_text)
+        check(smooth != profile_text and "\n  torso_vibration:" not in smooth, "vibration block removed")
+        scenario_text = open(SCENARIO).read()
+        check("profile: profiles/go1.yaml" in scenario_text, "the scenario uses the Go1 profile")
+
+        def with_profile(text, name):
+            os.makedirs(os.path.join(tmp, "profiles"), exist_ok=True)
+            open(os.path.join(tmp, "profiles", "go1.yaml"), "w").write(text)
+            sc = os.path.join(tmp, name + ".yaml")
+            open(sc, "w").write(scenario_text)
+            return sc
+
         out = os.path.join(tmp, "smooth")
-        r = simulate(sc, out)
+        r = simulate(with_profile(smooth, "smooth"), out)
         check(r.returncode == 0, f"simulate smooth control: {r.stderr[-500:]}")
         if r.returncode == 0:
             t = realism(os.path.join(out, "go1_trot_square.h5"))
@@ -84,19 +95,23 @@ def main():
                 check(not t["pass"] and any("20_100" in k for k in bad),
                       "without vibration the 20-100 Hz figures fail the bar")
 
-        # Unphysical vibration keys: exit 2, the message names the key.
+        # Unphysical vibration keys: exit 2, the message names the profile file and the key.
         for needle, repl, key in (
                 ("hz: [70, 100]", "hz: [70, 300]", "hi_hz"),
                 ("burst_width_s: 0.03", "burst_width_s: -0.03", "burst_width_s"),
                 ("acc_rms_mps2: [0.69, 0.83, 1.66]", "acc_rms_mps2: [-0.69, 0.83, 1.66]", "acc_rms_mps2")):
-            check(needle in text, f"scenario holds '{needle}'")
-            bad_sc = os.path.join(tmp, "bad.yaml")
-            open(bad_sc, "w").write(text.replace(needle, repl))
+            check(needle in profile_text, f"profile holds '{needle}'")
             out = os.path.join(tmp, "bad_out")
-            r = simulate(bad_sc, out)
-            check(r.returncode == 2 and key in r.stderr and "torso_vibration" in r.stderr,
-                  f"{repl}: rc {r.returncode}, {r.stderr[-300:]}")
+            r = simulate(with_profile(profile_text.replace(needle, repl), "bad"), out)
+            check(r.returncode == 2 and key in r.stderr and "torso_vibration" in r.stderr
+                  and "go1.yaml" in r.stderr, f"{repl}: rc {r.returncode}, {r.stderr[-300:]}")
             check(not os.path.exists(os.path.join(out, "go1_trot_square.h5")), f"{repl}: no output")
+        # A profile that is missing: exit 2 naming the key.
+        sc = os.path.join(tmp, "noprofile.yaml")
+        open(sc, "w").write(scenario_text.replace("profiles/go1.yaml", "profiles/none.yaml"))
+        r = simulate(sc, os.path.join(tmp, "np"))
+        check(r.returncode == 2 and "profile" in r.stderr and "none.yaml" in r.stderr,
+              f"missing profile: rc {r.returncode}, {r.stderr[-300:]}")
     print(f"sim_realism_test: {len(failures)} check(s) failed" if failures else "sim_realism_test: ok")
     return 1 if failures else 0
 

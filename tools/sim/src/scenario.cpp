@@ -1,6 +1,7 @@
 #include "vins/sim/scenario.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <set>
 #include <sstream>
@@ -39,8 +40,7 @@ void ReadRange(YamlMap& m, const std::string& key, double& lo, double& hi) {
   hi = v[1];
 }
 
-RobotGeometry ParseRobot(YamlMap m) {
-  RobotGeometry r;
+RobotGeometry ParseRobot(YamlMap m, RobotGeometry r) {
   m.Read("hip_x_m", r.hip_x_m);
   m.Read("hip_y_m", r.hip_y_m);
   m.Read("thigh_offset_m", r.thigh_offset_m);
@@ -59,8 +59,8 @@ RobotGeometry ParseRobot(YamlMap m) {
   return r;
 }
 
-TorsoVibrationParams ParseTorsoVibration(YamlMap m) {
-  TorsoVibrationParams v;
+TorsoVibrationParams ParseTorsoVibration(YamlMap m, TorsoVibrationParams v) {
+  if (m.Has("bands")) v.bands.clear();  // a list replaces the base's bands
   for (YamlMap& b : m.ChildList("bands")) {
     VibrationBand band;
     const std::vector<double> hz = b.RequireNumbers("hz", 2);
@@ -89,9 +89,9 @@ TorsoVibrationParams ParseTorsoVibration(YamlMap m) {
   return v;
 }
 
-MotionOptions ParseMotion(YamlMap m) {
-  MotionOptions o;
-  if (m.Has("torso_vibration")) o.torso_vibration = ParseTorsoVibration(m.Child("torso_vibration"));
+MotionOptions ParseMotion(YamlMap m, MotionOptions o) {
+  if (m.Has("torso_vibration"))
+    o.torso_vibration = ParseTorsoVibration(m.Child("torso_vibration"), o.torso_vibration);
   m.Read("turn_radius_m", o.turn_radius_m);
   m.Read("transition_s", o.transition_s);
   m.Read("ramp_s", o.ramp_s);
@@ -211,9 +211,25 @@ std::vector<Eigen::Vector2d> GenerateWaypoints(double length_m, const SessionGen
 }  // namespace
 
 SimConfig ParseSimConfig(YamlMap& root) {
-  SimConfig c;
-  c.robot = ParseRobot(root.Child("robot"));
-  c.motion = ParseMotion(root.Child("motion"));
+  const SimConfig defaults;
+  return ParseSimConfigOver(root, defaults, 0);
+}
+
+SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth) {
+  SimConfig c = base;
+  std::string profile;
+  if (root.Read("profile", profile)) {
+    if (depth >= 4) root.Fail("profile", "profiles nest deeper than 4 (a cycle?)");
+    namespace fs = std::filesystem;
+    fs::path path(profile);
+    if (path.is_relative()) path = fs::path(root.file()).parent_path() / path;
+    if (!fs::is_regular_file(path)) root.Fail("profile", "file not found: " + path.string());
+    YamlMap pm = YamlMap::LoadFile(path.string());
+    c = ParseSimConfigOver(pm, c, depth + 1);
+    pm.Finish();  // a profile holds only robot, motion, gaits, imu and the grid rates
+  }
+  c.robot = ParseRobot(root.Child("robot"), c.robot);
+  c.motion = ParseMotion(root.Child("motion"), c.motion);
   YamlMap gm = root.Child("gaits");
   for (int g = 0; g < kNumGaits; ++g) ParseGait(gm.Child(GaitNames()[g]), c.gaits.gaits[g]);
   gm.Finish();

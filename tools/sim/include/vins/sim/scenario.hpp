@@ -40,7 +40,12 @@ struct Scenario {
 /// Reads robot, motion, gaits, imu, grid_rate_hz, truth_rate_hz from a scenario's root map
 /// (the keys it reads are marked used; the caller calls Finish()). Reusable by the LiDAR
 /// simulator for its scenarios.
+/// `profile: FILE` (relative to the scenario's folder) is read first, as the base that the
+/// scenario's own sections then change key by key: one place for a robot's motion and sensors
+/// (configs/sim/profiles/). A profile may name a profile of its own.
 SimConfig ParseSimConfig(YamlMap& root);
+/// The same over a given base (what the profile chain has read so far).
+SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth);
 /// Reads one route (waypoints, ground_z0_m, still_start_s, still_end_s, schedule).
 Route ParseRoute(YamlMap& m, const GaitTable& gaits);
 /// Expands a generator into sessions (deterministic for the seed).
