@@ -8,12 +8,13 @@
 #   per axis in 100-200 Hz), so the filter is set to the BMI088's ODR-400 acc bandwidth (145 Hz,
 #   data sheet) and its widest gyro setting that does not alias at 400 Hz (116 Hz, ODR 1000
 #   filter, decimated); the bands compared end at 100 Hz.
-# - the path: a 3 m square (the mocap path), 90 deg corners, 0.5 m/s, steady (speed_variation).
+# - the path: the mocap's 3 m square (12.3 m of travel with its sway, ending 0.25 m from its start) at the
+#   mocap's median speed on the straights, 0.76 m/s, slowed in the corners by the profile's
+#   yaw-rate limit. Not simulated: the ~3 s the real robot trots on the spot before it leaves.
 profile: profiles/go1.yaml
 seed: 42
 grid_rate_hz: 2000   # [Hz] the 400 Hz torso IMU needs a finer true-time grid than 1 kHz
 motion:
-  turn_radius_m: 0.6
   speed_variation: 0.05
 imu:
   torso:
@@ -26,4 +27,4 @@ sessions:
     still_start_s: 0.5
     still_end_s: 3.0
     schedule:
-      - {gait: walk, length_m: 12.5, speed_mps: 0.5}
+      - {gait: walk, length_m: 11.6, speed_mps: 0.76}   # the polyline with its corners cut

@@ -6,6 +6,7 @@
 #include "vins/common/cli_parse.hpp"
 #include "vins/common/errors.hpp"
 #include "vins/data/csv_import.hpp"
+#include "vins/data/imu_rate.hpp"
 #include "vins/data/recording_io.hpp"
 
 namespace {
@@ -46,7 +47,11 @@ int main(int argc, char** argv) {
     app.add_option("--torso-config", torso_config, "import config for the torso file");
     app.add_option("--foot-config", foot_config, "import config for the foot file");
     app.add_option("--torso", torso, "torso IMU CSV, FILE[:STREAM]")->required();
-    app.add_option("--foot", foot, "foot IMU CSV, FILE[:STREAM]")->required();
+    app.add_option("--foot", foot, "foot IMU CSV, FILE[:STREAM]; absent: a torso-only recording "
+                                   "(what a deployed robot logs, for vins_infer)");
+    double rate_hz = 0;
+    app.add_option("--rate-hz", rate_hz, "resample both streams to this rate [Hz] (low-pass at 0.4 x "
+                                         "the rate first), e.g. 200 for models trained at 200 Hz");
     app.add_option("--out", out, "output recording .h5")->required();
     app.add_option("--name", name, "recording name (default: output file stem)");
     app.add_option("--gait", gait, "gait for the whole recording (walk, run, uphill, downhill); "
@@ -62,7 +67,15 @@ int main(int argc, char** argv) {
     rec.source = source;
     rec.hardware_synced = synced;
     rec.torso = Load(ParseSource(torso), tc, "torso");
-    rec.foot = Load(ParseSource(foot), fc, "foot");
+    if (!foot.empty()) rec.foot = Load(ParseSource(foot), fc, "foot");
+    if (rate_hz != 0) {
+      vins::ImuRateOptions ro;
+      ro.rate_hz = rate_hz;
+      const std::string why = ro.Validate();
+      if (!why.empty()) throw vins::InputError("--rate-hz: " + why);
+      rec.torso = vins::ResampleImuStream(rec.torso, ro);
+      if (!rec.foot.empty()) rec.foot = vins::ResampleImuStream(rec.foot, ro);
+    }
     if (!gait.empty()) rec.gait_events.push_back({rec.torso.t(0), vins::ParseGait(gait, "--gait")});
     vins::WriteRecordingH5(rec, out);
     return 0;

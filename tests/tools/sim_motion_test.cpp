@@ -232,6 +232,40 @@ TEST(SimMotion, FootStaysWithinLegReach) {
   }
 }
 
+// A yaw-rate limit slows the robot in tight turns (nearly on the spot) and keeps the planned
+// speed on the straights; the segment's time stretches so that the route is still covered.
+TEST(SimMotion, TurnsSlowToTheYawRateLimit) {
+  Route r;
+  r.waypoints_w = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+  r.schedule = {{Gait::kWalk, 11.0, 0.8, 0.0}};
+  MotionOptions free, limited;
+  free.turn_radius_m = limited.turn_radius_m = 0.15;
+  free.speed_variation = limited.speed_variation = 0.0;
+  limited.turn_yaw_rate_max_rads = 1.2;
+  const Trajectory a = Trajectory::Build(r, free, GaitTable::Go1Defaults(), 3);
+  const Trajectory b = Trajectory::Build(r, limited, GaitTable::Go1Defaults(), 3);
+  auto yaw_rate = [](const Trajectory& t, double tau) {
+    const double h = 1e-3;
+    return (t.PathPoint(t.ArcLength(tau + h)).z() - t.PathPoint(t.ArcLength(tau - h)).z()) / (2 * h);
+  };
+  double max_a = 0, max_b = 0, straight_speed = 0;
+  for (double tau = 0; tau < b.duration(); tau += 0.005) {
+    max_b = std::max(max_b, std::abs(yaw_rate(b, tau)));
+    if (tau < a.duration()) max_a = std::max(max_a, std::abs(yaw_rate(a, tau)));
+    if (b.ArcLength(tau) > 1.0 && b.ArcLength(tau) < 2.5)  // the first straight, after the ramp
+      straight_speed = std::max(straight_speed, (b.ArcLength(tau + 0.01) - b.ArcLength(tau)) / 0.01);
+  }
+  EXPECT_GT(max_a, 3.0) << "without the limit the corners are turned at speed";
+  EXPECT_LT(max_b, 1.2 * 1.02);
+  EXPECT_GT(max_b, 0.8) << "the limit is approached, not undercut by far";
+  EXPECT_NEAR(straight_speed, 0.8, 0.02);
+  EXPECT_NEAR(b.distance(), a.distance(), 0.01 * a.distance());
+  EXPECT_GT(b.duration(), a.duration() + 1.0);
+  MotionOptions bad = limited;
+  bad.turn_yaw_rate_max_rads = 0.01;
+  EXPECT_THROW(Trajectory::Build(r, bad, GaitTable::Go1Defaults(), 3), InputError);
+}
+
 TEST(SimMotion, InvalidRouteRejected) {
   Route r = TestRoute(Gait::kUphill, 0.4, -5.0);  // uphill with a negative slope
   EXPECT_THROW(Trajectory::Build(r, {}, GaitTable::Go1Defaults(), 1), InputError);

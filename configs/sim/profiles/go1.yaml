@@ -28,6 +28,10 @@
 #   The bands >= 5 Hz rise at each touchdown: their RMS 20-100 Hz is 3.6 / 2.9 / 4.2 m/s^2 (x y z) within 20 ms of a touchdown and 0.6 / 0.5 / 0.9
 #   100-140 ms after it (floor / peak below); standing still (the first 2 s) it is
 #   0.08 / 0.08 / 0.13 m/s^2, hence none while standing.
+# - the turns, from the mocap poses (1610, no stamps; rate 57.5 Hz and offset -1.71 s relative
+#   to the IMU clock, estimated by matching the mocap yaw to the integrated gyro: RMS mismatch
+#   0.072 rad over the 6.3 rad of turning): the robot slows before each corner and turns it
+#   nearly on the spot (motion: turn_*).
 # - the stride statistics not measured here (swing height, touchdown speed, impact time) stay
 #   those of gait_sessions.yaml.
 # The four gait classes keep seed 000's labels; the footfall each uses on a Go1:
@@ -38,6 +42,10 @@
 #   legs), half-sine stance forces (flights: the legs bounce); vibration and attitude as measured
 #   at 0.5 m/s (no faster recording: assumed the same).
 motion:
+  turn_radius_m: 0.15             # the mocap path turns its 90 deg corners nearly on the spot
+  turn_yaw_rate_max_rads: 1.4     # p99 of the gyro's yaw rate (0.1 s mean) in the turns: 1.41
+  turn_anticipation_m: 0.3        # the mocap speed falls from 0.76 (median on the straights) to
+                                  # 0.25 m/s (median while |yaw rate| > 1 rad/s) over ~0.5 m
   torso_vibration:
     burst_floor: 0.35         # floor / (floor + 2 peak) = 0.24: 1.0 / 4.2 (z, 100-140 ms against 0-20 ms)
     burst_peak: 0.55          # per leg; a diagonal pair lands together

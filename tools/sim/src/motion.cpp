@@ -84,6 +84,7 @@ struct Trajectory::Impl {
   double t_move = 0, t_stop = 0, t_end = 0;
   std::vector<double> var_amp, var_w, var_phase;  // slow speed variation
   double phase_scale = 1.0;
+  std::vector<double> seg_time_scale;  // per segment: planned duration x this (turn slowing)
 
   UniformQuintic s_of_tau, phi_of_tau, vu_of_tau;  // vu: unramped speed (tabulated, hot path)
   std::vector<double> seg_s;  // [m] arc length at segment starts (ground slope changes there)
@@ -312,33 +313,29 @@ struct Trajectory::Impl {
   }
 
   void Build(std::uint64_t seed);
+  void BuildProgress(bool turn_limited);
   void BuildVibration(std::uint64_t seed);
+  void IntegrateTurnLimitedProgress(double dt, std::vector<double>& s, std::vector<double>& v,
+                                    std::vector<double>& a);
   void BuildStrides();
 };
 
 // ---------------------------------------------------------------------------------------------
-void Trajectory::Impl::Build(std::uint64_t seed) {
-  n_seg = static_cast<int>(route.schedule.size());
+// Timeline (segment times, stills, controller events) and the integrated progress and phase.
+void Trajectory::Impl::BuildProgress(bool turn_limited) {
   // Timeline: stand still, then each segment for length / speed, then stop and stand.
   t_move = route.still_start_s;
   bound.assign(n_seg + 1, t_move);
   for (int i = 0; i < n_seg; ++i)
-    bound[i + 1] = bound[i] + route.schedule[i].length_m / route.schedule[i].speed_mps;
+    bound[i + 1] = bound[i] + seg_time_scale[i] * route.schedule[i].length_m / route.schedule[i].speed_mps;
   t_stop = bound[n_seg];
   t_end = t_stop + opt.ramp_s + route.still_end_s;
   // Controller events: the first gait at tau = 0, then only real changes of gait.
+  switches.clear();
   for (int i = 0; i < n_seg; ++i)
     if (i == 0 || route.schedule[i].gait != route.schedule[i - 1].gait)
       switches.push_back({i == 0 ? 0.0 : bound[i], route.schedule[i].gait});
 
-  // Slow speed variation: three sinusoids with periods around speed_variation_period_s.
-  std::mt19937_64 rng(seed ^ 0x5eedc0ffeeULL);
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
-  for (int j = 0; j < 3; ++j) {
-    var_amp.push_back(opt.speed_variation / 3.0);
-    var_w.push_back(2 * M_PI / (opt.speed_variation_period_s * (0.5 + 1.5 * uni(rng))));
-    var_phase.push_back(2 * M_PI * uni(rng));
-  }
 
   // Integrated profiles s(tau), phi(tau) on a uniform grid (quintic Hermite: s'' = v' etc.).
   const double dt = opt.grid_dt_s;
@@ -363,10 +360,12 @@ void Trajectory::Impl::Build(std::uint64_t seed) {
       ph[k] = ph[k - 1] + Gauss3(freq, t - dt, t);
     }
   }
+  if (turn_limited) IntegrateTurnLimitedProgress(dt, s, v, a);
   // Stop with the instrumented leg at mid-stance: scale the phase so that it ends at k + duty/2
   // (a change of the stride frequency of at most 1 / (2 strides), i.e. < 1 % after 50 strides).
   const double duty_last = G(n_seg - 1).duty;
   const double phi_end = ph.back();
+  phase_scale = 1.0;
   if (phi_end > 1.0) {
     const double target = std::max(1.0, std::round(phi_end - 0.5 * duty_last)) + 0.5 * duty_last;
     phase_scale = target / phi_end;
@@ -379,13 +378,49 @@ void Trajectory::Impl::Build(std::uint64_t seed) {
   s_of_tau = UniformQuintic(0.0, dt, s, v, a);
   phi_of_tau = UniformQuintic(0.0, dt, ph, f, df);
   vu_of_tau = UniformQuintic(0.0, dt, vu, dvu, ddvu);
+}
+
+void Trajectory::Impl::Build(std::uint64_t seed) {
+  n_seg = static_cast<int>(route.schedule.size());
+  seg_time_scale.assign(n_seg, 1.0);
+  // Slow speed variation: three sinusoids with periods around speed_variation_period_s.
+  std::mt19937_64 rng(seed ^ 0x5eedc0ffeeULL);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  for (int j = 0; j < 3; ++j) {
+    var_amp.push_back(opt.speed_variation / 3.0);
+    var_w.push_back(2 * M_PI / (opt.speed_variation_period_s * (0.5 + 1.5 * uni(rng))));
+    var_phase.push_back(2 * M_PI * uni(rng));
+  }
+
+  BuildProgress(false);
+  if (opt.turn_yaw_rate_max_rads > 0) {
+    // Slowing in the turns must not shorten the route: each segment's time is stretched until
+    // it covers the distance it covers without the limit (a few fixed-point iterations).
+    std::vector<double> ref(n_seg);
+    for (int i = 0; i < n_seg; ++i) ref[i] = s_of_tau(bound[i + 1]) - s_of_tau(bound[i]);
+    bool converged = false;
+    for (int it = 0; it < 8 && !converged; ++it) {
+      BuildProgress(true);
+      double worst = 0;
+      std::vector<double> ratio(n_seg, 1.0);
+      for (int i = 0; i < n_seg; ++i) {
+        const double got = s_of_tau(bound[i + 1]) - s_of_tau(bound[i]);
+        ratio[i] = ref[i] / std::max(got, 1e-6);
+        worst = std::max(worst, std::abs(ratio[i] - 1));
+      }
+      converged = worst < 1e-3;
+      if (!converged)
+        for (int i = 0; i < n_seg; ++i) seg_time_scale[i] *= ratio[i];
+    }
+    if (!converged) BuildProgress(true);
+  }
 
   // Ground along the path: the slope of each segment, blended over slope_blend_m around the arc
   // length where the segment starts; height z(s) = z0 + integral of tan(slope).
   seg_s.assign(n_seg, 0.0);
   for (int i = 0; i < n_seg; ++i) seg_s[i] = s_of_tau(bound[i]);
   const double ds = 0.05;
-  const double s_lo = -20.0, s_hi = s.back() + 20.0;
+  const double s_lo = -20.0, s_hi = s_of_tau.y().back() + 20.0;
   const int m = static_cast<int>(std::ceil((s_hi - s_lo) / ds)) + 1;
   std::vector<double> z(m), dz(m), ddz(m), th(m), dth(m), ddth(m);
   auto slope = [&](double x) { return SlopeAtS(x); };
@@ -472,6 +507,66 @@ void Trajectory::Impl::BuildVibration(std::uint64_t seed) {
                                     [this](double tau) { return Envelope(Clamp(tau)); }, seed);
 }
 
+// Slowing down for the turns: the progress obeys ds/dtau = V G(V K(s) / w_max), where V(tau) is
+// the planned speed, K the path's largest |curvature| within turn_anticipation_m (the robot
+// slows before the corner), smoothed, and G(x) = (1 + x^4)^(-1/4), so the yaw rate V G K stays
+// below w_max and straight stretches keep V. Classic RK4 on the grid.
+void Trajectory::Impl::IntegrateTurnLimitedProgress(double dt, std::vector<double>& s,
+                                                    std::vector<double>& v, std::vector<double>& a) {
+  const double w_max = opt.turn_yaw_rate_max_rads, sigma = opt.turn_anticipation_m;
+  // Smoothed |curvature| on a grid in s, far enough for any progress (beyond: straight).
+  const double ds = 0.01, s_lo = -5.0, s_hi = std::max(path.length(), s.back()) + 5.0;
+  const int m = static_cast<int>(std::ceil((s_hi - s_lo) / ds)) + 1;
+  std::vector<double> curv(m), raw(m), k_s(m), dk(m), ddk(m);
+  for (int i = 0; i < m; ++i) curv[i] = std::abs(path.At(s_lo + i * ds).curvature);
+  // The largest curvature within +-turn_anticipation_m (so the limit holds in the whole turn),
+  // then smoothed with sigma = half of that (so the speed changes smoothly).
+  const int reach = static_cast<int>(std::ceil(sigma / ds));
+  for (int i = 0; i < m; ++i) {
+    double mx = 0;
+    for (int j = std::max(0, i - reach); j <= std::min(m - 1, i + reach); ++j) mx = std::max(mx, curv[j]);
+    raw[i] = mx;
+  }
+  const double smooth = 0.5 * sigma;
+  const int half = static_cast<int>(std::ceil(4 * smooth / ds));
+  std::vector<double> kernel(2 * half + 1);
+  double ksum = 0;
+  for (int j = -half; j <= half; ++j) ksum += kernel[j + half] = std::exp(-0.5 * std::pow(j * ds / smooth, 2));
+  for (int i = 0; i < m; ++i) {
+    double acc = 0;
+    for (int j = -half; j <= half; ++j) acc += kernel[j + half] * raw[std::clamp(i + j, 0, m - 1)];
+    k_s[i] = acc / ksum;
+  }
+  for (int i = 0; i < m; ++i) {
+    const int ip = std::min(i + 1, m - 1), im = std::max(i - 1, 0);
+    dk[i] = (k_s[ip] - k_s[im]) / ((ip - im) * ds);
+  }
+  for (int i = 0; i < m; ++i) {
+    const int ip = std::min(i + 1, m - 1), im = std::max(i - 1, 0);
+    ddk[i] = (dk[ip] - dk[im]) / ((ip - im) * ds);
+  }
+  const UniformQuintic curvature(s_lo, ds, std::move(k_s), std::move(dk), std::move(ddk));
+  auto rate = [&](double t, double x) {
+    const double V = Speed(t);
+    const double r = V * curvature(x) / w_max;
+    return V / std::pow(1 + r * r * r * r, 0.25);
+  };
+  const int n = static_cast<int>(s.size());
+  s[0] = 0;
+  for (int k = 1; k < n; ++k) {
+    const double t = (k - 1) * dt, x = s[k - 1];
+    const double k1 = rate(t, x), k2 = rate(t + 0.5 * dt, x + 0.5 * dt * k1);
+    const double k3 = rate(t + 0.5 * dt, x + 0.5 * dt * k2), k4 = rate(t + dt, x + dt * k3);
+    s[k] = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  const double h = 1e-4;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    v[k] = rate(t, s[k]);
+    a[k] = (rate(t + h, s[k] + h * v[k]) - rate(t - h, s[k] - h * v[k])) / (2 * h);
+  }
+}
+
 void Trajectory::Impl::BuildStrides() {
   const double phi_end = phi_of_tau.y().back();
   auto freq_at = [&](double t) { return Deriv([&](double x) { return phi_of_tau(x); }, t, 1e-4); };
@@ -529,13 +624,17 @@ bool MotionOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!(turn_radius_m > 0.2 && turn_radius_m < 100)) return fail("turn_radius_m must be in (0.2, 100)");
+  if (!(turn_radius_m >= 0.05 && turn_radius_m < 100)) return fail("turn_radius_m must be in [0.05, 100)");
   if (!(transition_s > 0.1 && transition_s < 20)) return fail("transition_s must be in (0.1, 20)");
   if (!(ramp_s > 0.2 && ramp_s < 20)) return fail("ramp_s must be in (0.2, 20)");
   if (!(slope_blend_m > 0.1 && slope_blend_m < 50)) return fail("slope_blend_m must be in (0.1, 50)");
   if (!(speed_variation >= 0 && speed_variation < 0.5)) return fail("speed_variation must be in [0, 0.5)");
   if (!(speed_variation_period_s > 1)) return fail("speed_variation_period_s must be > 1");
   if (!(grid_dt_s > 1e-4 && grid_dt_s <= 0.02)) return fail("grid_dt_s must be in (1e-4, 0.02]");
+  if (!(turn_yaw_rate_max_rads == 0 || (turn_yaw_rate_max_rads >= 0.1 && turn_yaw_rate_max_rads <= 10)))
+    return fail("turn_yaw_rate_max_rads must be 0 (off) or in [0.1, 10]");
+  if (!(turn_anticipation_m > 0.01 && turn_anticipation_m < 20))
+    return fail("turn_anticipation_m must be in (0.01, 20)");
   std::string vib;
   if (!torso_vibration.IsValid(&vib)) return fail("torso_vibration." + vib);
   return true;

@@ -99,6 +99,8 @@ MotionOptions ParseMotion(YamlMap m, MotionOptions o) {
   m.Read("speed_variation", o.speed_variation);
   m.Read("speed_variation_period_s", o.speed_variation_period_s);
   m.Read("grid_dt_s", o.grid_dt_s);
+  m.Read("turn_yaw_rate_max_rads", o.turn_yaw_rate_max_rads);
+  m.Read("turn_anticipation_m", o.turn_anticipation_m);
   m.Finish();
   std::string why;
   if (!o.IsValid(&why)) throw InputError(m.file(), m.KeyPath(""), why);

@@ -15,7 +15,8 @@
 // - the path: the polyline with its corners replaced by symmetric smooth turns (curvature rises
 //   and falls as 1 - cos), so heading, yaw rate and yaw acceleration are continuous;
 // - the progress along the path s(tau) integrates a speed profile: the schedule's target speeds,
-//   blended over `transition_s`, times a slow random variation, ramped from and to standstill;
+//   blended over `transition_s`, times a slow random variation, ramped from and to standstill,
+//   optionally slowed in the turns to a maximum yaw rate;
 // - the ground height along the path integrates the slope of the schedule, blended over
 //   `slope_blend_m`; the torso pitches with the ground;
 // - the gait phase phi(tau) integrates the stride frequency; the torso bobs as the double integral
@@ -70,6 +71,10 @@ struct MotionOptions {
   double speed_variation = 0.12;     ///< [-] relative amplitude of the slow speed variation
   double speed_variation_period_s = 20.0;  ///< [s] typical period of that variation
   double grid_dt_s = 0.005;          ///< [s] knot spacing of the integrated profiles
+  /// [rad/s] the robot slows down in turns so that its yaw rate stays below this (a legged
+  /// robot turns tight corners nearly on the spot); 0: off, the planned speed everywhere.
+  double turn_yaw_rate_max_rads = 0.0;
+  double turn_anticipation_m = 0.3;  ///< [m] how far before a turn the slowing starts (sigma)
   /// Random torso vibration (stride-to-stride variability, frame vibration, touchdown bursts)
   /// added to the smooth torso pose; none by default (torso_vibration.hpp).
   TorsoVibrationParams torso_vibration;
