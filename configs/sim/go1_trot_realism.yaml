@@ -10,12 +10,10 @@
 #   filter, decimated); the bands compared end at 100 Hz.
 # - the path: the mocap's 3 m square (12.3 m of travel with its sway, ending 0.25 m from its start) at the
 #   mocap's median speed on the straights, 0.76 m/s, slowed in the corners by the profile's
-#   yaw-rate limit. Not simulated: the ~3 s the real robot trots on the spot before it leaves.
+#   yaw-rate limit, its speed varied as the profile says. Not simulated: the ~3 s the real robot trots on the spot before it leaves.
 profile: profiles/go1.yaml
 seed: 42
 grid_rate_hz: 2000   # [Hz] the 400 Hz torso IMU needs a finer true-time grid than 1 kHz
-motion:
-  speed_variation: 0.05
 imu:
   torso:
     rate_hz: 400

@@ -266,6 +266,30 @@ TEST(SimMotion, TurnsSlowToTheYawRateLimit) {
   EXPECT_THROW(Trajectory::Build(r, bad, GaitTable::Go1Defaults(), 3), InputError);
 }
 
+// A segment with speed 0 trots on the spot (the Go1 does while its joystick is centred): the
+// torso stays where it is, the feet keep stepping, and the IMU still integrates to the truth.
+TEST(SimMotion, TrotsOnTheSpot) {
+  Route r;
+  r.waypoints_w = {{0, 0}, {30, 0}};
+  RouteSegment pause{Gait::kWalk, 0.0, 0.0, 0.0};
+  pause.duration_s = 6.0;
+  r.schedule = {{Gait::kWalk, 5.0, 0.6, 0.0}, pause, {Gait::kWalk, 5.0, 0.6, 0.0}};
+  const Trajectory t = Trajectory::Build(r, {}, GaitTable::Go1Defaults(), 2);
+  const double t_mid = r.still_start_s + 5.0 / 0.6 + 3.0;  // the middle of the pause
+  const double ds = t.ArcLength(t_mid + 1.0) - t.ArcLength(t_mid - 1.0);
+  EXPECT_LT(ds, 0.01) << "the torso stays put";
+  int touchdowns = 0;
+  for (const FootStride& st : t.foot_strides())
+    if (st.tau_touchdown > t_mid - 2 && st.tau_touchdown < t_mid + 2) ++touchdowns;
+  EXPECT_GE(touchdowns, 3) << "the feet keep stepping";
+  EXPECT_NEAR(t.distance(), 10.0, 1.0);
+  StrapdownCheck(t, false, t_mid - 2, 4.0, 0.02);
+  StrapdownCheck(t, true, t_mid - 1, 2.0, 0.02);
+  pause.duration_s = 0;
+  r.schedule[1] = pause;
+  EXPECT_THROW(Trajectory::Build(r, {}, GaitTable::Go1Defaults(), 2), InputError);
+}
+
 TEST(SimMotion, InvalidRouteRejected) {
   Route r = TestRoute(Gait::kUphill, 0.4, -5.0);  // uphill with a negative slope
   EXPECT_THROW(Trajectory::Build(r, {}, GaitTable::Go1Defaults(), 1), InputError);

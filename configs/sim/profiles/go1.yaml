@@ -42,6 +42,11 @@
 #   legs), half-sine stance forces (flights: the legs bounce); vibration and attitude as measured
 #   at 0.5 m/s (no faster recording: assumed the same).
 motion:
+  ramp_s: 0.8                     # mocap speed 0.06 -> 0.40 -> 1.08 m/s at 3.0 / 3.5 / 4.0 s (start)
+  speed_variation: 0.6            # the mocap speed on the straights (0.5 s means): std 0.19 m/s of
+                                  # 0.73, 26 %; three sinusoids of amplitude 0.6 / 3 give 0.41 x 0.6
+  speed_variation_period_s: 4     # assumed from the straights: 0.45 -> 1.0 m/s within 3 s, 1.07 ->
+                                  # 0.77 within 1 s (too short for a spectrum)
   turn_radius_m: 0.15             # the mocap path turns its 90 deg corners nearly on the spot
   turn_yaw_rate_max_rads: 1.4     # p99 of the gyro's yaw rate (0.1 s mean) in the turns: 1.41
   turn_anticipation_m: 0.3        # the mocap speed falls from 0.76 (median on the straights) to

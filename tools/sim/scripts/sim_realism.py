@@ -20,7 +20,9 @@ Compares, with the same statistics computed the same way on both sides:
   front-left touchdowns of the acc 20-100 Hz and gyro 5-40 Hz RMS from 10 ms before to 50 ms
   after each, stride frequency and stance fraction from the
   foot forces (real) or the truth contact (simulated). Bar: every torso figure within a
-  factor 1.5 of the real one (`torso.pass`); `--figure PNG` draws the spectra side by side.
+  factor 1.5 of the real one (`torso.pass`); beside it (`torso.info`), p50 / p90 of |mean acc x|
+  and |mean acc y| over 1 s windows (speed changes and slow attitude: what a gait classifier's
+  window sees). `--figure PNG` draws the spectra side by side.
 Nothing here feeds back into the simulator: it only reports.
 """
 import argparse
@@ -276,6 +278,13 @@ def torso_figures(t, acc, gyro, rate_hz, window, stride_td, stance):
         e = np.array([np.sqrt(np.mean(np.sum(b[(tt >= s0 - 0.01) & (tt < s0 + 0.05)]**2, axis=1)))
                       for s0 in tdw])
         out[f"{name}_touchdown_rms_{lo:g}_{hi:g}_hz_cv"] = float(np.std(e) / np.mean(e)) if len(e) > 5 else None
+    # Speed changes and slow attitude: |mean acc| of 1 s windows (hop 0.25 s) along x and y, the
+    # windows a gait classifier sees (forward acceleration and pitch look like a slope there).
+    starts = np.arange(window[0], window[1] - 1.0, 0.25)
+    wmean = np.array([acc[(t >= a) & (t < a + 1.0)].mean(axis=0) for a in starts])
+    for ax, name in ((0, "x"), (1, "y")):
+        out[f"acc_1s_mean_abs_{name}_p50"] = float(np.percentile(np.abs(wmean[:, ax]), 50))
+        out[f"acc_1s_mean_abs_{name}_p90"] = float(np.percentile(np.abs(wmean[:, ax]), 90))
     tdw = stride_td[(stride_td >= window[0]) & (stride_td <= window[1])]
     out["stride_frequency_hz"] = float(1.0 / np.median(np.diff(tdw))) if len(tdw) > 2 else None
     out["stance_fraction"] = float(stance)
@@ -333,10 +342,19 @@ def sim_torso(path):
     return fig, (t, acc, gyro, rate, window)
 
 
+# Reported beside the bar, not in it: 1 s window means are ~60 windows of one 17 s recording,
+# too few for a factor-1.5 comparison (seeds 1-10 of go1_trot_realism spread 0.5-1.75 x).
+TORSO_INFO_PREFIXES = ("acc_1s_",)
+
+
 def compare_torso(sim, real, factor=TORSO_FACTOR):
-    rows, ok = {}, True
+    rows, info, ok = {}, {}, True
     for k, rv in real.items():
         if k in ("file", "window_s", "rate_hz"):
+            continue
+        if k.startswith(TORSO_INFO_PREFIXES):
+            info[k] = {"sim": sim.get(k), "real": rv,
+                       "ratio": sim.get(k) / rv if sim.get(k) is not None and rv else None}
             continue
         sv = sim.get(k)
         rl = rv if isinstance(rv, list) else [rv]
@@ -347,7 +365,7 @@ def compare_torso(sim, real, factor=TORSO_FACTOR):
             passed = ratio is not None and 1 / factor <= ratio <= factor
             ok &= passed
             rows[name] = {"sim": a, "real": b, "ratio": ratio, "pass": passed}
-    return {"factor": factor, "figures": rows, "pass": bool(ok)}
+    return {"factor": factor, "figures": rows, "info": info, "pass": bool(ok)}
 
 
 def torso_figure(png, sim_raw, real_raw):

@@ -327,7 +327,7 @@ void Trajectory::Impl::BuildProgress(bool turn_limited) {
   t_move = route.still_start_s;
   bound.assign(n_seg + 1, t_move);
   for (int i = 0; i < n_seg; ++i)
-    bound[i + 1] = bound[i] + seg_time_scale[i] * route.schedule[i].length_m / route.schedule[i].speed_mps;
+    bound[i + 1] = bound[i] + seg_time_scale[i] * route.schedule[i].Duration();
   t_stop = bound[n_seg];
   t_end = t_stop + opt.ramp_s + route.still_end_s;
   // Controller events: the first gait at tau = 0, then only real changes of gait.
@@ -404,6 +404,7 @@ void Trajectory::Impl::Build(std::uint64_t seed) {
       double worst = 0;
       std::vector<double> ratio(n_seg, 1.0);
       for (int i = 0; i < n_seg; ++i) {
+        if (ref[i] < 0.01) continue;  // on the spot
         const double got = s_of_tau(bound[i + 1]) - s_of_tau(bound[i]);
         ratio[i] = ref[i] / std::max(got, 1e-6);
         worst = std::max(worst, std::abs(ratio[i] - 1));
@@ -628,7 +629,7 @@ bool MotionOptions::IsValid(std::string* why) const {
   if (!(transition_s > 0.1 && transition_s < 20)) return fail("transition_s must be in (0.1, 20)");
   if (!(ramp_s > 0.2 && ramp_s < 20)) return fail("ramp_s must be in (0.2, 20)");
   if (!(slope_blend_m > 0.1 && slope_blend_m < 50)) return fail("slope_blend_m must be in (0.1, 50)");
-  if (!(speed_variation >= 0 && speed_variation < 0.5)) return fail("speed_variation must be in [0, 0.5)");
+  if (!(speed_variation >= 0 && speed_variation < 0.9)) return fail("speed_variation must be in [0, 0.9)");
   if (!(speed_variation_period_s > 1)) return fail("speed_variation_period_s must be > 1");
   if (!(grid_dt_s > 1e-4 && grid_dt_s <= 0.02)) return fail("grid_dt_s must be in (1e-4, 0.02]");
   if (!(turn_yaw_rate_max_rads == 0 || (turn_yaw_rate_max_rads >= 0.1 && turn_yaw_rate_max_rads <= 10)))
@@ -654,8 +655,12 @@ Trajectory Trajectory::Build(const Route& route, const MotionOptions& options, c
   for (size_t i = 0; i < route.schedule.size(); ++i) {
     const RouteSegment& sg = route.schedule[i];
     const std::string where = "route.schedule[" + std::to_string(i) + "]";
-    if (!(sg.length_m > 0)) throw InputError(where + ".length_m: must be > 0");
-    if (!(sg.speed_mps > 0.05 && sg.speed_mps < 6)) throw InputError(where + ".speed_mps: must be in (0.05, 6)");
+    const bool on_spot = sg.speed_mps == 0;
+    if (on_spot && !(sg.duration_s > 0))
+      throw InputError(where + ".duration_s: a segment on the spot (speed_mps 0) needs a duration > 0");
+    if (!on_spot && !(sg.length_m > 0)) throw InputError(where + ".length_m: must be > 0");
+    if (!on_spot && !(sg.speed_mps > 0.05 && sg.speed_mps < 6))
+      throw InputError(where + ".speed_mps: must be 0 (on the spot) or in (0.05, 6)");
     if (!(std::abs(sg.slope_deg) <= 30)) throw InputError(where + ".slope_deg: must be within [-30, 30]");
     if (sg.gait == Gait::kUphill && !(sg.slope_deg > 0))
       throw InputError(where + ".slope_deg: an uphill segment needs a slope > 0 (got " +
@@ -663,9 +668,8 @@ Trajectory Trajectory::Build(const Route& route, const MotionOptions& options, c
     if (sg.gait == Gait::kDownhill && !(sg.slope_deg < 0))
       throw InputError(where + ".slope_deg: a downhill segment needs a slope < 0 (got " +
                        std::to_string(sg.slope_deg) + ")");
-    if (sg.length_m / sg.speed_mps < options.transition_s)
-      throw InputError(where + ": lasts " + std::to_string(sg.length_m / sg.speed_mps) +
-                       " s, shorter than transition_s");
+    if (sg.Duration() < options.transition_s)
+      throw InputError(where + ": lasts " + std::to_string(sg.Duration()) + " s, shorter than transition_s");
   }
   auto impl = std::make_unique<Impl>();
   impl->route = route;

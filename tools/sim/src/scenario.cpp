@@ -267,13 +267,20 @@ Route ParseRoute(YamlMap& m, const GaitTable& gaits) {
     s.Require("gait", gait);
     sg.gait = vins::ParseGait(gait, s.file() + ": " + s.KeyPath("gait"));
     s.Require("speed_mps", sg.speed_mps);
-    Check(s, "speed_mps", sg.speed_mps > 0.05 && sg.speed_mps < 6, sg.speed_mps, "must be in (0.05, 6)");
+    Check(s, "speed_mps", sg.speed_mps == 0 || (sg.speed_mps > 0.05 && sg.speed_mps < 6), sg.speed_mps,
+          "must be 0 (trotting on the spot, with duration_s) or in (0.05, 6)");
     const bool has_len = s.Read("length_m", sg.length_m);
     double dur = 0;
     const bool has_dur = s.Read("duration_s", dur);
     if (has_len == has_dur) s.Fail("length_m", "give exactly one of length_m and duration_s");
+    if (sg.speed_mps == 0 && !has_dur) s.Fail("duration_s", "a segment on the spot (speed_mps 0) needs duration_s");
     if (has_dur) sg.length_m = dur * sg.speed_mps;
-    Check(s, has_len ? "length_m" : "duration_s", sg.length_m > 0, sg.length_m, "must be > 0");
+    if (sg.speed_mps == 0) {
+      sg.duration_s = dur;
+      Check(s, "duration_s", dur > 0, dur, "must be > 0");
+    } else {
+      Check(s, has_len ? "length_m" : "duration_s", sg.length_m > 0, sg.length_m, "must be > 0");
+    }
     s.Read("slope_deg", sg.slope_deg);
     s.Finish();
     r.schedule.push_back(sg);
@@ -322,6 +329,15 @@ std::vector<SessionSpec> GenerateSessions(const SessionGenerator& gen, const Gai
       ss.route.schedule.push_back(sg);
       t += seg;
       length += sg.length_m;
+      // The operator stops for a while, the controller trotting on the spot (not while running).
+      if (gen.pause_probability > 0 && g != Gait::kRun && u01(rng) < gen.pause_probability) {
+        RouteSegment pause = sg;
+        pause.speed_mps = 0;
+        pause.length_m = 0;
+        pause.duration_s = gen.pause_min_s + (gen.pause_max_s - gen.pause_min_s) * u01(rng);
+        ss.route.schedule.push_back(pause);
+        t += pause.duration_s;
+      }
     }
     ss.route.still_start_s = gen.still_start_s;
     ss.route.still_end_s = gen.still_end_s;
@@ -364,6 +380,11 @@ Scenario ParseScenario(YamlMap& root, std::optional<std::uint64_t> seed_override
     gm.Read("still_start_s", g.still_start_s);
     gm.Read("still_end_s", g.still_end_s);
     gm.Read("patterns", g.patterns);
+    gm.Read("pause_probability", g.pause_probability);
+    ReadRange(gm, "pause_s", g.pause_min_s, g.pause_max_s);
+    Check(gm, "pause_probability", g.pause_probability >= 0 && g.pause_probability <= 1, g.pause_probability,
+          "must be in [0, 1]");
+    Check(gm, "pause_s", g.pause_min_s >= 2, g.pause_min_s, "pauses must last >= 2 s (transition_s)");
     gm.Finish();
     Check(gm, "segment_s", g.segment_min_s >= 5, g.segment_min_s, "segments must last >= 5 s");
     Check(gm, "leg_m", g.leg_min_m >= 2, g.leg_min_m, "legs must be >= 2 m");

@@ -48,8 +48,11 @@ constexpr double kGravity = 9.80665;  ///< [m/s^2] standard gravity
 struct RouteSegment {
   Gait gait = Gait::kWalk;
   double length_m = 10.0;    ///< [m] distance along the path (approximate: see Trajectory)
-  double speed_mps = 0.5;    ///< [m/s] mean target forward speed
+  double speed_mps = 0.5;    ///< [m/s] mean target forward speed; 0: trotting on the spot
   double slope_deg = 0.0;    ///< [deg] ground slope along the travel direction (+ = uphill)
+  double duration_s = 0.0;   ///< [s] how long a segment on the spot lasts (speed_mps 0)
+  /// [s] planned time: length / speed, or duration_s on the spot.
+  double Duration() const { return speed_mps > 0 ? length_m / speed_mps : duration_s; }
 };
 
 /// A route: where to go and how. Lengths of the schedule that exceed the polyline continue

@@ -25,6 +25,10 @@ struct SessionGenerator {
   /// Plans cycled over the sessions: walk, run, hill (uphill/downhill with walks between),
   /// walk_run, mixed (all four gaits), downhill_first.
   std::vector<std::string> patterns{"walk", "run", "hill", "walk_run", "mixed", "downhill_first"};
+  /// After each segment that is not a run, with this probability, the robot trots on the spot
+  /// for a time drawn in [pause_min_s, pause_max_s] (same gait and ground); 0: never.
+  double pause_probability = 0;
+  double pause_min_s = 2, pause_max_s = 5;  ///< [s]
 };
 
 struct Scenario {
