@@ -91,6 +91,67 @@ TEST(LidarModel, StaticSweepMeasuresTheRightRangesAndTimes) {
   }
 }
 
+// The sensor's and driver's timing: each laser fires at its own time in the VLP-16's order, a
+// sweep starts at an azimuth within one packet, and the sweep's stamp jitters while the points'
+// offsets stay the sensor's.
+TEST(LidarModel, FiringOrderStartAzimuthAndStampJitter) {
+  Scene scene;  // a closed room around the sensor
+  scene.Add(MakeQuad({-5, -5, 0}, {10, 0, 0}, {0, 10, 0}));
+  scene.Add(MakeQuad({-5, -5, 3}, {10, 0, 0}, {0, 10, 0}));
+  scene.Add(MakeQuad({5, -5, 0}, {0, 10, 0}, {0, 0, 3}));
+  scene.Add(MakeQuad({-5, -5, 0}, {0, 10, 0}, {0, 0, 3}));
+  scene.Add(MakeQuad({-5, 5, 0}, {10, 0, 0}, {0, 0, 3}));
+  scene.Add(MakeQuad({-5, -5, 0}, {10, 0, 0}, {0, 0, 3}));
+  scene.Build();
+  LidarConfig cfg;
+  cfg.range_noise_m = 0;
+  cfg.dropout_prob = 0;
+  cfg.laser_firing_interval_s = 2.304e-6;
+  cfg.firing_order = "vlp16";
+  cfg.start_azimuth_jitter_deg = 4.8;
+  cfg.stamp_jitter_s = 5e-4;
+  ASSERT_EQ(cfg.Validate(), "");
+  EXPECT_DOUBLE_EQ(cfg.RingFiringOffset(0), 0.0);              // -15 deg: laser ID 0
+  EXPECT_DOUBLE_EQ(cfg.RingFiringOffset(8), 2.304e-6);         // +1 deg: laser ID 1
+  EXPECT_DOUBLE_EQ(cfg.RingFiringOffset(7), 14 * 2.304e-6);    // -1 deg: laser ID 14
+  EXPECT_DOUBLE_EQ(cfg.RingFiringOffset(15), 15 * 2.304e-6);   // +15 deg: laser ID 15
+  const auto pose = [](double) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(0, 0, 1.5);
+    return T;
+  };
+  std::mt19937_64 rng(4);
+  double sum = 0, sum2 = 0, az_min = 10, az_max = -10;
+  const int n = 200;
+  for (int k = 0; k < n; ++k) {
+    const LidarScan scan = SimulateSweep(scene, cfg, pose, 0.1 * k, 0.1 * k, rng);
+    ASSERT_GT(scan.size(), 1000u);
+    const double e = scan.t0 - 0.1 * k;
+    sum += e;
+    sum2 += e * e;
+    const double az = std::atan2(scan.xyz(0, 1), scan.xyz(0, 0)) * 180 / M_PI;  // first column
+    az_min = std::min(az_min, az);
+    az_max = std::max(az_max, az);
+    if (k == 0) {  // the points' offsets: column time + the laser's slot
+      for (std::size_t i = 0; i < 32; ++i) {
+        const int col = static_cast<int>(std::floor(scan.dt[i] / (cfg.sweep_s() / cfg.columns()) + 1e-9));
+        const double slot = scan.dt[i] - col * cfg.sweep_s() / cfg.columns();
+        EXPECT_NEAR(slot, cfg.RingFiringOffset(scan.ring[i]), 1e-8) << i;
+      }
+    }
+  }
+  const double sd = std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  EXPECT_NEAR(sd, 5e-4, 1.2e-4);
+  EXPECT_GE(az_min, 0.0);
+  EXPECT_LT(az_max, 4.8);
+  EXPECT_GT(az_max - az_min, 3.0) << "the start azimuth varies over the packet";
+  cfg.firing_order = "hdl64";
+  EXPECT_NE(cfg.Validate().find("firing_order"), std::string::npos);
+  cfg.firing_order = "vlp16";
+  cfg.laser_firing_interval_s = 1e-5;  // 16 x 10 us > the 55.6 us column
+  EXPECT_NE(cfg.Validate().find("laser_firing_interval_s"), std::string::npos);
+}
+
 TEST(LidarModel, SweepRateOnOneCoreIsAtLeast20PerSecond) {
   Scene scene;
   scene.Add(MakeQuad({-60, -60, 0}, {120, 0, 0}, {0, 120, 0}));

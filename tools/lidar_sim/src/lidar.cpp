@@ -13,11 +13,25 @@ std::string LidarConfig::Validate() const {
   if (!(max_range_m > min_range_m && min_range_m >= 0)) return "lidar.max_range_m: must be > min_range_m >= 0";
   if (!(range_noise_m >= 0)) return "lidar.range_noise_m: must be >= 0";
   if (!(dropout_prob >= 0 && dropout_prob < 1)) return "lidar.dropout_prob: must be in [0, 1)";
+  if (!(laser_firing_interval_s >= 0 && laser_firing_interval_s * beams < sweep_s() / columns()))
+    return "lidar.laser_firing_interval_s: must be >= 0 and the column's firings must end before the next column";
+  if (firing_order != "ring" && firing_order != "vlp16")
+    return "lidar.firing_order: must be ring or vlp16, is '" + firing_order + "'";
+  if (firing_order == "vlp16" && beams != 16) return "lidar.firing_order: vlp16 needs 16 beams";
+  if (!(start_azimuth_jitter_deg >= 0 && start_azimuth_jitter_deg < 360))
+    return "lidar.start_azimuth_jitter_deg: must be in [0, 360)";
+  if (!(stamp_jitter_s >= 0 && stamp_jitter_s < 0.01)) return "lidar.stamp_jitter_s: must be in [0, 0.01)";
   return "";
 }
 
 int LidarConfig::columns() const {
   return static_cast<int>(std::lround(360.0 / azimuth_step_deg));
+}
+
+double LidarConfig::RingFiringOffset(int ring) const {
+  // VLP-16: laser IDs 0, 2, ..., 14 point at -15, -13, ..., -1 deg, IDs 1, 3, ..., 15 at 1 ... 15.
+  const int order = firing_order == "vlp16" ? (ring < 8 ? 2 * ring : 2 * (ring - 8) + 1) : ring;
+  return order * laser_firing_interval_s;
 }
 
 Eigen::Isometry3d LidarConfig::T_b_lidar() const {
@@ -49,18 +63,26 @@ LidarScan SimulateSweep(const Scene& scene, const LidarConfig& cfg,
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   LidarScan scan;
   scan.t0 = t0;
+  double az0 = 0;  // [rad] first column's azimuth
+  if (cfg.start_azimuth_jitter_deg > 0) az0 = uni(rng) * cfg.start_azimuth_jitter_deg * M_PI / 180.0;
+  if (cfg.stamp_jitter_s > 0) scan.t0 += std::normal_distribution<double>(0.0, cfg.stamp_jitter_s)(rng);
+  std::vector<double> ring_dt(cfg.beams);
+  for (int b = 0; b < cfg.beams; ++b) ring_dt[b] = cfg.RingFiringOffset(b);
+  const bool per_laser = cfg.laser_firing_interval_s > 0;
   std::vector<float> xyz;
   xyz.reserve(static_cast<std::size_t>(cols) * cfg.beams * 3);
   scan.dt.reserve(static_cast<std::size_t>(cols) * cfg.beams);
   scan.ring.reserve(static_cast<std::size_t>(cols) * cfg.beams);
   const double col_dt = cfg.sweep_s() / cols;
   for (int c = 0; c < cols; ++c) {
-    const double dt = c * col_dt;
-    const Eigen::Isometry3d T_w_l = T_w_b(tau0 + dt) * T_b_l;
-    const Eigen::Vector3d o = T_w_l.translation();
-    const double az = c * cfg.azimuth_step_deg * M_PI / 180.0;  // counter-clockwise from +x
+    const double dt_col = c * col_dt;
+    Eigen::Isometry3d T_w_l = T_w_b(tau0 + dt_col) * T_b_l;
+    const double az = az0 + c * cfg.azimuth_step_deg * M_PI / 180.0;  // counter-clockwise from +x
     const double ca = std::cos(az), sa = std::sin(az);
     for (int b = 0; b < cfg.beams; ++b) {
+      const double dt = dt_col + ring_dt[b];
+      if (per_laser) T_w_l = T_w_b(tau0 + dt) * T_b_l;  // each laser from the pose at its firing
+      const Eigen::Vector3d o = T_w_l.translation();
       const Eigen::Vector3d d_l(cos_el[b] * ca, cos_el[b] * sa, sin_el[b]);
       const Eigen::Vector3d d_w = T_w_l.linear() * d_l;
       double s;

@@ -62,6 +62,10 @@ ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& 
     l.Read("max_range_m", L.max_range_m);
     l.Read("range_noise_m", L.range_noise_m);
     l.Read("dropout_prob", L.dropout_prob);
+    l.Read("laser_firing_interval_s", L.laser_firing_interval_s);
+    l.Read("firing_order", L.firing_order);
+    l.Read("start_azimuth_jitter_deg", L.start_azimuth_jitter_deg);
+    l.Read("stamp_jitter_s", L.stamp_jitter_s);
     ReadVec3(l, "p_b_lidar", L.p_b_lidar);
     ReadVec3(l, "rpy_b_lidar_deg", L.rpy_b_lidar_deg);
     l.Finish();

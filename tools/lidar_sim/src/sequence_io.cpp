@@ -51,6 +51,7 @@ void WriteArray(H5::Group& g, const std::string& name, const T* data, hsize_t ro
   if (rows > 4096) {
     hsize_t chunk[2] = {std::min<hsize_t>(rows, 65536), cols};
     plist.setChunk(cols ? 2 : 1, chunk);
+    plist.setShuffle();  // byte planes first: floats and counters then deflate ~2x better
     plist.setDeflate(1);
   }
   H5::DataSet ds = g.createDataSet(name, H5Type<T>(), space, plist);

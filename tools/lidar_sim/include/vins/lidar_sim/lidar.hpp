@@ -24,11 +24,26 @@ struct LidarConfig {
   double max_range_m = 100;        ///< [m]
   double range_noise_m = 0.03;     ///< [m] 1-sigma Gaussian range noise
   double dropout_prob = 0.02;      ///< probability that a return is lost
+  // The sensor's and its driver's timing (all off by default: a column fires at once, every
+  // sweep starts at azimuth 0 and is stamped exactly).
+  /// [s] between the lasers of one column (VLP-16 user manual: 2.304 us; 16 firings in 55.296 us)
+  double laser_firing_interval_s = 0;
+  /// "ring": the lasers fire bottom to top; "vlp16": in the VLP-16's laser-ID order, whose
+  /// elevations are -15, 1, -13, 3, ..., -1, 15 deg (user manual, table 9-1)
+  std::string firing_order = "ring";
+  /// [deg] a sweep starts at a random azimuth in [0, this): a driver cuts the packet stream at a
+  /// packet boundary (VLP-16 single return: 24 columns = 4.8 deg per packet)
+  double start_azimuth_jitter_deg = 0;
+  /// [s] 1-sigma error of each sweep's stamp t0 (a driver stamps the sweep with the host's
+  /// receive time; the points' offsets within the sweep stay the sensor's own)
+  double stamp_jitter_s = 0;
   /// Mounting: LiDAR frame in the torso IMU (body) frame, T_b_lidar.
   Eigen::Vector3d p_b_lidar = Eigen::Vector3d(0.10, 0.0, 0.12);  ///< [m]
   Eigen::Vector3d rpy_b_lidar_deg = Eigen::Vector3d::Zero();      ///< [deg] roll, pitch, yaw
   std::string Validate() const;  ///< "" when valid
   int columns() const;           ///< firing columns per sweep (1800 for 0.2 deg)
+  /// [s] when ring b fires within its column (0 unless laser_firing_interval_s is set).
+  double RingFiringOffset(int ring) const;
   double sweep_s() const { return 1.0 / rate_hz; }
   Eigen::Isometry3d T_b_lidar() const;
 };
