@@ -43,7 +43,6 @@
 #   at 0.5 m/s (no faster recording: assumed the same).
 motion:
   ramp_s: 0.8                     # mocap speed 0.06 -> 0.40 -> 1.08 m/s at 3.0 / 3.5 / 4.0 s (start)
-  transition_s: 0.8               # the same for a change of speed or gait (from trotting on the spot)
   speed_variation: 0.6            # the mocap speed on the straights (0.5 s means): std 0.19 m/s of
                                   # 0.73, 26 %; three sinusoids of amplitude 0.6 / 3 give 0.41 x 0.6
   speed_variation_period_s: 4     # assumed from the straights: 0.45 -> 1.0 m/s within 3 s, 1.07 ->
