@@ -6,6 +6,8 @@ executables that only record what they were asked to do, so it takes seconds, no
 - a scene whose simulation fails has its runs reported as not available; the other scenes run;
 - so does a scene whose simulation's lane was killed: the runs do not wait for it, and the pipeline
   ends with exit code 1 saying a lane stopped;
+- VINS_DEMO_WORLD=go1 simulates the realistic gait sessions and every scene with the Go1 profile;
+  another value is refused with exit code 2;
 - a VINS_DEMO_JOBS that is not a positive integer is refused with exit code 2, naming it."""
 import os
 import re
@@ -21,9 +23,9 @@ MODES = ["lins", "lins+vins", "lins+foot"]
 # The stubs log one line per call to $STUB_LOG. The scene simulator writes its sequence after a
 # pause, the gait-session one returns at once; vins_slam fails when its sequence is not there yet.
 SIMULATE = r"""#!/bin/bash
-out=""; scen=""
-while (($#)); do case "$1" in --out) out="$2"; shift;; --scenario) scen="$2";; esac; shift; done
-echo "simulate $(basename "$scen" .yaml)" >> "$STUB_LOG"
+out=""; scen=""; prof=""
+while (($#)); do case "$1" in --out) out="$2"; shift;; --scenario) scen="$2";; --profile) prof=" $(basename "$2")";; esac; shift; done
+echo "simulate $(basename "$scen" .yaml)$prof" >> "$STUB_LOG"
 case "$scen" in *gait_sessions*) exit 0;; esac
 # The court takes longer: with two lanes, the other lane reaches the court's runs while it is simulated.
 case "$scen" in *court*) sleep 1.5;; *) sleep 0.2;; esac
@@ -60,11 +62,14 @@ def make_bin(root):
     return b
 
 
-def run(root, jobs, fail_scene="", kill_scene=""):
+def run(root, jobs, fail_scene="", kill_scene="", world=None):
     b = make_bin(root)
     log = os.path.join(root, "stub.log")
     env = dict(os.environ, VINS_DEMO_JOBS=str(jobs), VINS_DEMO_SCENES=" ".join(SCENES), STUB_LOG=log,
                STUB_FAIL_SCENE=fail_scene, STUB_KILL_SCENE=kill_scene)
+    env.pop("VINS_DEMO_WORLD", None)
+    if world is not None:
+        env["VINS_DEMO_WORLD"] = world
     p = subprocess.run(["bash", PIPELINE, b, os.path.join(root, "out"), "0"], env=env,
                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
     calls = open(log).read().splitlines() if os.path.exists(log) else []
@@ -122,6 +127,18 @@ def test_a_lane_killed_mid_simulation_is_not_waited_for():
             assert re.search(rf"^slam_court_{m.replace('+', '_')} +not available: simulate_court did not finish$",
                              p.stdout, re.M), p.stdout
         assert elapsed < 30, f"the pipeline waited {elapsed:.0f} s for a lane that was gone"
+
+
+def test_the_go1_world_simulates_everything_with_the_profile():
+    with tempfile.TemporaryDirectory() as d:
+        p, calls = run(d, 2, world="go1")
+        assert p.returncode == 0, p.stdout
+        sims = sorted(c.split(None, 1)[1] for c in calls if c.startswith("simulate"))
+        # the gait sessions of the realistic file; every scene with the Go1 profile
+        assert sims == sorted(["gait_sessions_go1"] + [f"{s} go1.yaml" for s in SCENES]), calls
+    with tempfile.TemporaryDirectory() as d:
+        p, calls = run(d, 1, world="mars")
+        assert p.returncode == 2 and "VINS_DEMO_WORLD must be clean or go1, got 'mars'" in p.stdout, p.stdout
 
 
 def test_jobs_must_be_a_positive_integer():

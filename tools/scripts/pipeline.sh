@@ -38,7 +38,16 @@ skip() { printf '%-28s %s\n' "$1" "not available: $2"; echo "$1 not-available" >
 JOBS="${VINS_DEMO_JOBS:-$(nproc 2>/dev/null || echo 1)}"
 [ "$JOBS" -ge 1 ] 2>/dev/null || { echo "pipeline: VINS_DEMO_JOBS must be a positive integer, got '$JOBS'" >&2; exit 2; }
 
-GAIT_SCENARIO="$ROOT/configs/sim/gait_sessions.yaml"
+# VINS_DEMO_WORLD: clean (default, the shipped scenes) or go1 (the realistic Go1 motion of
+# configs/sim/profiles/go1.yaml for the gait sessions, the route and every scene; docs/realism.md).
+WORLD="${VINS_DEMO_WORLD:-clean}"
+case "$WORLD" in
+  clean) GAIT_SCENARIO="$ROOT/configs/sim/gait_sessions.yaml"; PROFILE_ARGS=() ;;
+  go1) GAIT_SCENARIO="$ROOT/configs/sim/gait_sessions_go1.yaml"
+       PROFILE_ARGS=(--profile "$ROOT/configs/sim/profiles/go1.yaml") ;;
+  *) echo "pipeline: VINS_DEMO_WORLD must be clean or go1, got '$WORLD'" >&2; exit 2 ;;
+esac
+echo "== world: $WORLD"
 CLS_CFG="$ROOT/configs/gait_classifier.yaml"
 REG_CFG="${VINS_DEMO_REGRESSOR_CONFIG:-$ROOT/configs/demo/virtual_imu.yaml}"
 SCENES="${VINS_DEMO_SCENES:-corridor court campus}"
@@ -60,7 +69,8 @@ else skip train_regressors "vins_train_regressor not built"; fi
 
 echo "== VINS on the 350 m route"
 if have vins_zupt && [ -f "$ROOT/configs/sim/route_350m.yaml" ]; then
-  step simulate_route "$BIN/vins_simulate" --scenario "$ROOT/configs/sim/route_350m.yaml" --out "$OUT/route" --seed "$SEED"
+  step simulate_route "$BIN/vins_simulate" --scenario "$ROOT/configs/sim/route_350m.yaml" --out "$OUT/route" --seed "$SEED" \
+    "${PROFILE_ARGS[@]}"
   ROUTE_H5="$OUT/route/route_350m.h5"
   step vins_route_foot "$BIN/vins_zupt" --input "$ROUTE_H5" --config "$ROOT/configs/vins_sim_go1.yaml" \
     --out "$OUT/runs/route_foot.tum" --metrics "$OUT/metrics/vins_route_foot.json"
@@ -97,7 +107,7 @@ if have vins_slam; then
     local cfg="$ROOT/configs/sim/$1.yaml" dir="$OUT/scenes/$1"
     mkdir -p "$dir"; rm -f "$dir/.done" "$dir/.simulated"
     if [ ! -f "$cfg" ]; then skip "simulate_$1" "no $cfg"
-    elif step "simulate_$1" "$BIN/vins_simulate" --scenario "$cfg" --out "$dir" --seed "$SEED"; then : > "$dir/.simulated"
+    elif step "simulate_$1" "$BIN/vins_simulate" --scenario "$cfg" --out "$dir" --seed "$SEED" "${PROFILE_ARGS[@]}"; then : > "$dir/.simulated"
     fi
     : > "$dir/.done"
   }

@@ -27,7 +27,8 @@ Eigen::Isometry3d ToIso(const sim::Pose& p) {
 
 }  // namespace
 
-ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& yaml_text) {
+ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& yaml_text,
+                            const std::string& profile_override) {
   YamlMap root = YamlMap::LoadFile(path);
   {
     std::ifstream in(path);
@@ -43,7 +44,7 @@ ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& 
     YamlMap s = root.Child("scene");
     scene = ParseScene(s);
   }
-  c.sim = sim::ParseSimConfig(root);
+  c.sim = sim::ParseSimConfig(root, profile_override);
   if (!root.Has("route")) root.Fail("route", "required key is missing");
   {
     YamlMap r = root.Child("route");
@@ -84,7 +85,8 @@ Sequence SimulateSequence(const ScenarioConfig& cfg, const Scene& scene) {
   Sequence seq;
   seq.lidar = cfg.lidar;
   seq.recording = sim::SimulateSession(cfg.sim, session);
-  seq.recording.source = "vins_simulate (LiDAR scenario) seed " + std::to_string(cfg.seed);
+  seq.recording.source = "vins_simulate (LiDAR scenario) seed " + std::to_string(cfg.seed) +
+                         (cfg.profile_override.empty() ? "" : " profile " + cfg.profile_override);
   const sim::Trajectory traj = sim::BuildSessionTrajectory(cfg.sim, session);
   VINS_CHECK(seq.recording.truth.has_value(), "simulated session without truth");
   const ClockMap torso_clock = seq.recording.truth->torso_clock;
@@ -113,10 +115,12 @@ std::string ToJson(const ScenarioRunResult& r) {
 }
 
 ScenarioRunResult RunSequenceScenario(const std::string& scenario_path, const std::string& out_dir,
-                                      std::optional<std::uint64_t> seed) {
+                                      std::optional<std::uint64_t> seed,
+                                      const std::string& profile_override) {
   Scene scene;
   std::string text;
-  ScenarioConfig cfg = LoadScenario(scenario_path, scene, text);
+  ScenarioConfig cfg = LoadScenario(scenario_path, scene, text, profile_override);
+  cfg.profile_override = profile_override;
   if (seed) cfg.seed = *seed;
   const auto t_start = std::chrono::steady_clock::now();
   Sequence seq = SimulateSequence(cfg, scene);

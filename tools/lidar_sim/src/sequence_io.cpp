@@ -219,6 +219,10 @@ void WriteSequenceH5(const Sequence& seq, const std::string& path) {
       AttrD(g, "max_range_m", c.max_range_m);
       AttrD(g, "range_noise_m", c.range_noise_m);
       AttrD(g, "dropout_prob", c.dropout_prob);
+      AttrD(g, "laser_firing_interval_s", c.laser_firing_interval_s);
+      AttrStr(g, "firing_order", c.firing_order);
+      AttrD(g, "start_azimuth_jitter_deg", c.start_azimuth_jitter_deg);
+      AttrD(g, "stamp_jitter_s", c.stamp_jitter_s);
       AttrVec(g, "p_b_lidar", c.p_b_lidar.data(), 3);
       AttrVec(g, "rpy_b_lidar_deg", c.rpy_b_lidar_deg.data(), 3);
       AttrStr(g, "clock", "torso");
@@ -310,6 +314,10 @@ Sequence ReadSequenceH5(const std::string& path, const SequenceReadOptions& opti
     c.max_range_m = rd.AttrD(lg, "max_range_m", c.max_range_m);
     c.range_noise_m = rd.AttrD(lg, "range_noise_m", c.range_noise_m);
     c.dropout_prob = rd.AttrD(lg, "dropout_prob", c.dropout_prob);
+    c.laser_firing_interval_s = rd.AttrD(lg, "laser_firing_interval_s", c.laser_firing_interval_s);
+    c.firing_order = rd.AttrS(lg, "firing_order", c.firing_order);
+    c.start_azimuth_jitter_deg = rd.AttrD(lg, "start_azimuth_jitter_deg", c.start_azimuth_jitter_deg);
+    c.stamp_jitter_s = rd.AttrD(lg, "stamp_jitter_s", c.stamp_jitter_s);
     rd.AttrV(lg, "p_b_lidar", c.p_b_lidar.data(), 3);
     rd.AttrV(lg, "rpy_b_lidar_deg", c.rpy_b_lidar_deg.data(), 3);
     if (rd.Has("/scene")) {

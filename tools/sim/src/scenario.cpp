@@ -212,9 +212,25 @@ std::vector<Eigen::Vector2d> GenerateWaypoints(double length_m, const SessionGen
 }
 }  // namespace
 
-SimConfig ParseSimConfig(YamlMap& root) {
+namespace {
+// A profile file as the base of what reads it: its own profile first, then its sections.
+SimConfig LoadProfile(const std::string& path, const SimConfig& base, int depth) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "profile", "file not found");
+  YamlMap pm = YamlMap::LoadFile(path);
+  SimConfig c = ParseSimConfigOver(pm, base, depth + 1);
+  pm.Finish();  // a profile holds only robot, motion, gaits, imu and the grid rates
+  return c;
+}
+
+// The sections of a scenario or profile over a base (the profile key already handled).
+SimConfig ParseSimSections(YamlMap& root, SimConfig c);
+}  // namespace
+
+SimConfig ParseSimConfig(YamlMap& root, const std::string& profile_override) {
   const SimConfig defaults;
-  return ParseSimConfigOver(root, defaults, 0);
+  if (profile_override.empty()) return ParseSimConfigOver(root, defaults, 0);
+  root.Accept("profile");  // replaced by the override
+  return ParseSimSections(root, LoadProfile(profile_override, defaults, 0));
 }
 
 SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth) {
@@ -226,10 +242,13 @@ SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth) {
     fs::path path(profile);
     if (path.is_relative()) path = fs::path(root.file()).parent_path() / path;
     if (!fs::is_regular_file(path)) root.Fail("profile", "file not found: " + path.string());
-    YamlMap pm = YamlMap::LoadFile(path.string());
-    c = ParseSimConfigOver(pm, c, depth + 1);
-    pm.Finish();  // a profile holds only robot, motion, gaits, imu and the grid rates
+    c = LoadProfile(path.string(), c, depth);
   }
+  return ParseSimSections(root, c);
+}
+
+namespace {
+SimConfig ParseSimSections(YamlMap& root, SimConfig c) {
   c.robot = ParseRobot(root.Child("robot"), c.robot);
   c.motion = ParseMotion(root.Child("motion"), c.motion);
   YamlMap gm = root.Child("gaits");
@@ -245,6 +264,7 @@ SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth) {
   if (!c.IsValid(&why)) throw InputError(root.file(), "", why);
   return c;
 }
+}  // namespace
 
 Route ParseRoute(YamlMap& m, const GaitTable& gaits) {
   (void)gaits;
@@ -347,13 +367,14 @@ std::vector<SessionSpec> GenerateSessions(const SessionGenerator& gen, const Gai
   return out;
 }
 
-Scenario ParseScenario(YamlMap& root, std::optional<std::uint64_t> seed_override) {
+Scenario ParseScenario(YamlMap& root, std::optional<std::uint64_t> seed_override,
+                       const std::string& profile_override) {
   Scenario sc;
   sc.file = root.file();
   std::int64_t seed = 1;
   root.Read("seed", seed);
   sc.seed = seed_override ? *seed_override : static_cast<std::uint64_t>(seed);
-  sc.config = ParseSimConfig(root);
+  sc.config = ParseSimConfig(root, profile_override);
   std::set<std::string> names;
   int idx = 0;
   for (YamlMap& sm : root.ChildList("sessions")) {
@@ -421,9 +442,10 @@ Scenario ParseScenario(YamlMap& root, std::optional<std::uint64_t> seed_override
   return sc;
 }
 
-Scenario LoadScenario(const std::string& path, std::optional<std::uint64_t> seed_override) {
+Scenario LoadScenario(const std::string& path, std::optional<std::uint64_t> seed_override,
+                      const std::string& profile_override) {
   YamlMap root = YamlMap::LoadFile(path);
-  return ParseScenario(root, seed_override);
+  return ParseScenario(root, seed_override, profile_override);
 }
 
 }  // namespace vins::sim

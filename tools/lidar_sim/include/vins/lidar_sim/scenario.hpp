@@ -22,10 +22,12 @@ struct ScenarioConfig {
   sim::SimConfig sim;   ///< robot, motion options, gaits, IMU datasheets, clocks
   sim::Route route;
   LidarConfig lidar;
+  std::string profile_override;  ///< vins_simulate --profile, for the provenance text
 };
 
 /// Parses a scenario file (strict keys); the scene is returned separately.
-ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& yaml_text);
+ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& yaml_text,
+                            const std::string& profile_override = "");
 
 /// Simulates the whole run (deterministic for cfg.seed).
 Sequence SimulateSequence(const ScenarioConfig& cfg, const Scene& scene);
@@ -43,8 +45,9 @@ struct ScenarioRunResult {
 std::string ToJson(const ScenarioRunResult& r);
 
 /// `vins_simulate --scenario FILE --out DIR [--seed N]` for scenarios with a `scene` key:
-/// writes DIR/sequence.h5. `seed` replaces the file's seed.
+/// writes DIR/sequence.h5. `seed` replaces the file's seed, `profile_override` its profile.
 ScenarioRunResult RunSequenceScenario(const std::string& scenario_path, const std::string& out_dir,
-                                      std::optional<std::uint64_t> seed);
+                                      std::optional<std::uint64_t> seed,
+                                      const std::string& profile_override = "");
 
 }  // namespace vins::lidar_sim

@@ -47,7 +47,8 @@ struct Scenario {
 /// `profile: FILE` (relative to the scenario's folder) is read first, as the base that the
 /// scenario's own sections then change key by key: one place for a robot's motion and sensors
 /// (configs/sim/profiles/). A profile may name a profile of its own.
-SimConfig ParseSimConfig(YamlMap& root);
+/// `profile_override` (a path) replaces the scenario's own `profile` (vins_simulate --profile).
+SimConfig ParseSimConfig(YamlMap& root, const std::string& profile_override = "");
 /// The same over a given base (what the profile chain has read so far).
 SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth);
 /// Reads one route (waypoints, ground_z0_m, still_start_s, still_end_s, schedule).
@@ -57,7 +58,9 @@ std::vector<SessionSpec> GenerateSessions(const SessionGenerator& gen, const Gai
                                           std::uint64_t seed, const std::string& where);
 
 /// Loads a scenario file; `seed_override` replaces the file's `seed`.
-Scenario LoadScenario(const std::string& path, std::optional<std::uint64_t> seed_override = {});
-Scenario ParseScenario(YamlMap& root, std::optional<std::uint64_t> seed_override = {});
+Scenario LoadScenario(const std::string& path, std::optional<std::uint64_t> seed_override = {},
+                      const std::string& profile_override = "");
+Scenario ParseScenario(YamlMap& root, std::optional<std::uint64_t> seed_override = {},
+                       const std::string& profile_override = "");
 
 }  // namespace vins::sim
