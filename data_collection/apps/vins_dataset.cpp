@@ -25,11 +25,16 @@ int main(int argc, char** argv) {
                    "<name>.labels.csv beside them are used per the config's 'labels')")->required();
     app.add_option("--out", out_path, "output dataset .h5")->required();
     app.add_option("--metrics", metrics_path, "optional metrics JSON (sync estimates, windows)");
+    std::string sync_model;
+    app.add_option("--sync-model", sync_model, "YAML of per-gait sync maps that replace the config's "
+                   "(vins_sync_calibrate's output; one per robot, configs/sync/)");
     VINS_PARSE_CLI(app, argc, argv);
 
     const auto t_start = std::chrono::steady_clock::now();
     std::string config_text;
-    const vins::DatasetConfig cfg = vins::LoadDatasetConfig(config_path, &config_text);
+    vins::DatasetConfig cfg = vins::LoadDatasetConfig(config_path, &config_text);
+    if (!sync_model.empty())
+      config_text += "\n# --sync-model " + sync_model + ":\n" + vins::ApplySyncModel(sync_model, cfg.sync);
     if (!fs::is_directory(rec_dir))
       throw vins::InputError(rec_dir, "--recordings", "not a directory");
     std::vector<std::string> files;

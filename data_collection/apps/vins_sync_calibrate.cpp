@@ -51,24 +51,7 @@ int main(int argc, char** argv) {
                    "stride_hz)");
     VINS_PARSE_CLI(app, argc, argv);
     vins::DatasetConfig cfg = vins::LoadDatasetConfig(config);
-    if (!model.empty()) {
-      vins::YamlMap m = vins::YamlMap::LoadFile(model);
-      auto read_map = [&](const char* key, std::array<double, vins::kNumGaits>& v) {
-        if (!m.Has(key)) return;
-        vins::YamlMap c = m.Child(key);
-        for (int g = 0; g < vins::kNumGaits; ++g)
-          c.Read(vins::GaitNames()[static_cast<std::size_t>(g)], v[static_cast<std::size_t>(g)]);
-        c.Finish();
-      };
-      read_map("gait_latency_s", cfg.sync.gait_latency_s);
-      read_map("gait_latency_per_hz_s", cfg.sync.gait_latency_per_hz_s);
-      read_map("gait_latency_per_peak_s", cfg.sync.gait_latency_per_peak_s);
-      read_map("gait_sign", cfg.sync.gait_sign);
-      read_map("gait_weight", cfg.sync.gait_weight);
-      m.Finish();
-      const std::string v = cfg.sync.Validate();
-      if (!v.empty()) throw vins::InputError(model, v.substr(0, v.find(':')), v.substr(v.find(':') + 2));
-    }
+    if (!model.empty()) vins::ApplySyncModel(model, cfg.sync);
     if (!fs::is_directory(dir)) throw vins::InputError(dir, "--recordings", "not a directory");
     std::vector<std::string> files;
     for (const auto& e : fs::directory_iterator(dir))

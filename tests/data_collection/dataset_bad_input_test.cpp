@@ -45,13 +45,13 @@ class DatasetBadInput : public ::testing::Test {
   std::string RecPath(const std::string& name) const { return (dir_ / "rec" / (name + ".h5")).string(); }
 
   /// Runs vins_dataset; returns the exit code and fills out_ with stdout+stderr.
-  int Run(const std::string& config = "") {
+  int Run(const std::string& config = "", const std::string& extra_args = "") {
     const std::string bin = std::string(VINS_BINARY_DIR) + "/bin/vins_dataset";
     const std::string log = (dir_ / "log.txt").string();
     const std::string cmd = bin + " --config " + (config.empty() ? config_ : config) +
                             " --recordings " + (dir_ / "rec").string() + " --out " +
                             (dir_ / "out" / "ds.h5").string() + " --metrics " +
-                            (dir_ / "out" / "m.json").string() + " > " + log + " 2>&1";
+                            (dir_ / "out" / "m.json").string() + " " + extra_args + " > " + log + " 2>&1";
     const int st = std::system(cmd.c_str());
     std::ifstream f(log);
     std::stringstream ss;
@@ -59,10 +59,11 @@ class DatasetBadInput : public ::testing::Test {
     out_ = ss.str();
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   }
-  void ExpectBadInput(const std::vector<std::string>& parts, const std::string& config = "") {
+  void ExpectBadInput(const std::vector<std::string>& parts, const std::string& config = "",
+                      const std::string& extra_args = "") {
     ASSERT_TRUE(fs::exists(std::string(VINS_BINARY_DIR) + "/bin/vins_dataset"))
         << "build vins_dataset first";
-    EXPECT_EQ(Run(config), 2) << out_;
+    EXPECT_EQ(Run(config, extra_args), 2) << out_;
     for (const auto& p : parts)
       EXPECT_NE(out_.find(p), std::string::npos) << "message lacks '" << p << "':\n" << out_;
     EXPECT_TRUE(fs::is_empty(dir_ / "out")) << "output left behind";
@@ -171,6 +172,24 @@ TEST_F(DatasetBadInput, UnknownConfigKey) {
   WriteConfig("sync:\n  ofset_max_s: 0.1\n");
   std::ofstream(config_) << "window: 100\nsync:\n  ofset_max_s: 0.1\n";
   ExpectBadInput({"dataset.yaml", "sync.ofset_max_s", "0.1"});
+}
+
+// --sync-model: a robot's sync maps in their own file replace the config's; a bad key or value
+// there is named with that file.
+TEST_F(DatasetBadInput, SyncModelFile) {
+  WriteRecordingH5(Good("a"), RecPath("a"));
+  WriteRecordingH5(Good("b"), RecPath("b"));
+  const std::string model = (dir_ / "sync.yaml").string();
+  std::ofstream(model) << "gait_latency_s: {walk: 0.001, run: 0.002}\ngait_sign: {walk: 1}\n";
+  EXPECT_EQ(Run("", "--sync-model " + model), 0) << out_;
+  ASSERT_TRUE(fs::exists(dir_ / "out" / "ds.h5"));
+  fs::remove(dir_ / "out" / "ds.h5");
+  fs::remove(dir_ / "out" / "m.json");
+  std::ofstream(model) << "gait_latncy_s: {walk: 0.001}\n";
+  ExpectBadInput({"sync.yaml", "gait_latncy_s"}, "", "--sync-model " + model);
+  std::ofstream(model) << "gait_weight: {walk: -1}\n";
+  ExpectBadInput({"sync.yaml", "gait_weight"}, "", "--sync-model " + model);
+  ExpectBadInput({"none.yaml"}, "", "--sync-model " + (dir_ / "none.yaml").string());
 }
 
 TEST_F(DatasetBadInput, InvalidConfigValue) {

@@ -42,9 +42,10 @@ JOBS="${VINS_DEMO_JOBS:-$(nproc 2>/dev/null || echo 1)}"
 # configs/sim/profiles/go1.yaml for the gait sessions, the route and every scene; docs/realism.md).
 WORLD="${VINS_DEMO_WORLD:-clean}"
 case "$WORLD" in
-  clean) GAIT_SCENARIO="$ROOT/configs/sim/gait_sessions.yaml"; PROFILE_ARGS=() ;;
+  clean) GAIT_SCENARIO="$ROOT/configs/sim/gait_sessions.yaml"; PROFILE_ARGS=(); SYNC_ARGS=() ;;
   go1) GAIT_SCENARIO="$ROOT/configs/sim/gait_sessions_go1.yaml"
-       PROFILE_ARGS=(--profile "$ROOT/configs/sim/profiles/go1.yaml") ;;
+       PROFILE_ARGS=(--profile "$ROOT/configs/sim/profiles/go1.yaml")
+       SYNC_ARGS=(--sync-model "$ROOT/configs/sync/go1_profile.yaml") ;;
   *) echo "pipeline: VINS_DEMO_WORLD must be clean or go1, got '$WORLD'" >&2; exit 2 ;;
 esac
 echo "== world: $WORLD"
@@ -55,7 +56,7 @@ SCENES="${VINS_DEMO_SCENES:-corridor court campus}"
 echo "== data: simulate gait sessions, build the dataset"
 step simulate_sessions "$BIN/vins_simulate" --scenario "$GAIT_SCENARIO" --out "$OUT/sessions" --seed "$SEED"
 step build_dataset "$BIN/vins_dataset" --config "$ROOT/configs/dataset.yaml" --recordings "$OUT/sessions" \
-  --out "$OUT/dataset.h5" --metrics "$OUT/metrics/dataset.json"
+  --out "$OUT/dataset.h5" --metrics "$OUT/metrics/dataset.json" "${SYNC_ARGS[@]}"
 
 echo "== train and export"
 if have vins_train_classifier; then

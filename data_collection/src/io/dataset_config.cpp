@@ -6,6 +6,28 @@
 
 namespace vins {
 
+std::string ApplySyncModel(const std::string& path, ClockSyncConfig& sync) {
+  YamlMap m = YamlMap::LoadFile(path);
+  auto read_map = [&](const char* key, std::array<double, kNumGaits>& v) {
+    if (!m.Has(key)) return;
+    YamlMap c = m.Child(key);
+    for (int g = 0; g < kNumGaits; ++g) c.Read(GaitNames()[static_cast<std::size_t>(g)], v[static_cast<std::size_t>(g)]);
+    c.Finish();
+  };
+  read_map("gait_latency_s", sync.gait_latency_s);
+  read_map("gait_latency_per_hz_s", sync.gait_latency_per_hz_s);
+  read_map("gait_latency_per_peak_s", sync.gait_latency_per_peak_s);
+  read_map("gait_sign", sync.gait_sign);
+  read_map("gait_weight", sync.gait_weight);
+  m.Finish();
+  const std::string v = sync.Validate();
+  if (!v.empty()) throw InputError(path, v.substr(0, v.find(':')), v.substr(v.find(':') + 2));
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 DatasetConfig LoadDatasetConfig(const std::string& path, std::string* text) {
   YamlMap m = YamlMap::LoadFile(path);
   DatasetConfig c;

@@ -12,6 +12,12 @@ namespace vins {
 /// fills `text` with the file's contents (stored in the dataset for provenance).
 DatasetConfig LoadDatasetConfig(const std::string& path, std::string* text = nullptr);
 
+/// The per-gait maps of the signal-based clock sync (gait_latency_s, gait_latency_per_hz_s,
+/// gait_latency_per_peak_s, gait_sign, gait_weight; as vins_sync_calibrate writes them) from
+/// their own YAML file, over `sync`: one robot's calibration beside one dataset config
+/// (configs/sync/). Strict keys; InputError naming the file, key and value. Returns the text.
+std::string ApplySyncModel(const std::string& path, ClockSyncConfig& sync);
+
 /// Label file: header t_start,t_end,gait; one segment per row, torso clock [s].
 std::vector<GaitSegment> ReadLabelFileCsv(const std::string& path);
 
