@@ -172,6 +172,78 @@ TEST(LidarModel, SweepRateOnOneCoreIsAtLeast20PerSecond) {
   EXPECT_GT(10 / s, 20.0) << "sweeps per second";
 }
 
+// Foliage scatters beams as Beer-Lambert says: of the beams crossing a slab of thickness L,
+// 1 - exp(-sigma L) return from inside it, at the exponential depths; the rest reach the wall.
+TEST(LidarScene, FoliageReturnsAtBeerLambertDepths) {
+  Scene scene;
+  const double sigma = 0.8, L = 2.0;
+  scene.Add(MakeFoliageBox({5, 0, 1}, {L, 4, 2}, 0.0, sigma));  // x in [4, 6]
+  scene.Add(MakeQuad({10, -5, -1}, {0, 10, 0}, {0, 0, 5}));      // wall at x = 10
+  scene.Build();
+  ASSERT_TRUE(scene.has_volumes());
+  std::mt19937_64 rng(3);
+  int inside = 0, wall = 0, n = 20000;
+  double depth_sum = 0;
+  for (int k = 0; k < n; ++k) {
+    double s;
+    ASSERT_TRUE(scene.CastBeam({0, 0, 1}, {1, 0, 0}, 1e-6, 100, rng, s));
+    if (s < 6 + 1e-9) {
+      ++inside;
+      depth_sum += s - 4;
+      EXPECT_GE(s, 4 - 1e-9);
+    } else {
+      ++wall;
+      EXPECT_NEAR(s, 10, 1e-9);
+    }
+  }
+  const double p = 1 - std::exp(-sigma * L);
+  EXPECT_NEAR(static_cast<double>(inside) / n, p, 0.015);
+  // Mean depth of an exponential truncated at L: 1/sigma - L exp(-sigma L) / (1 - exp(-sigma L)).
+  EXPECT_NEAR(depth_sum / inside, 1 / sigma - L * std::exp(-sigma * L) / p, 0.02);
+  double s;
+  ASSERT_TRUE(scene.Cast({0, 0, 1}, {1, 0, 0}, 1e-6, 100, s));  // geometry alone: the wall
+  EXPECT_NEAR(s, 10, 1e-9);
+  EXPECT_NEAR(scene.Distance({5, 0, 1}), 0.0, 1e-12);  // a return inside the crown is on the "surface"
+  // A vertical foliage cylinder (a crown 2 m across) seen through its middle: 2 m of path.
+  Scene tree;
+  tree.Add(MakeFoliageCylinder({5, 0, 0}, 1.0, 3.0, sigma));
+  tree.Build();
+  int hits = 0;
+  for (int k = 0; k < n; ++k) hits += tree.CastBeam({0, 0, 1.5}, {1, 0, 0}, 1e-6, 100, rng, s) ? 1 : 0;
+  EXPECT_NEAR(static_cast<double>(hits) / n, 1 - std::exp(-sigma * 2.0), 0.015);
+  EXPECT_FALSE(tree.CastBeam({0, 0, 3.5}, {1, 0, 0}, 1e-6, 100, rng, s)) << "above the crown";
+}
+
+// Materials: a dark surface returns a share of the beams and absorbs the rest; glass lets the
+// rest through to what lies behind.
+TEST(LidarScene, MaterialsDropOrPassBeams) {
+  for (const bool glass : {false, true}) {
+    Scene scene;
+    auto pane = MakeQuad({5, -5, -1}, {0, 10, 0}, {0, 0, 5});
+    Material m;
+    m.return_probability = 0.3;
+    m.transmits = glass;
+    pane->set_material(m);
+    scene.Add(std::move(pane));
+    scene.Add(MakeQuad({10, -5, -1}, {0, 10, 0}, {0, 0, 5}));
+    scene.Build();
+    std::mt19937_64 rng(8);
+    int front = 0, back = 0, none = 0;
+    for (int k = 0; k < 20000; ++k) {
+      double s;
+      if (!scene.CastBeam({0, 0, 1}, {1, 0, 0}, 1e-6, 100, rng, s)) ++none;
+      else if (std::abs(s - 5) < 1e-9) ++front;
+      else if (std::abs(s - 10) < 1e-9) ++back;
+    }
+    EXPECT_NEAR(front / 20000.0, 0.3, 0.015) << glass;
+    EXPECT_EQ(glass ? none : back, 0) << glass;
+    EXPECT_NEAR((glass ? back : none) / 20000.0, 0.7, 0.015) << glass;
+  }
+  Material bad;
+  bad.return_probability = 1.5;
+  EXPECT_NE(bad.Validate().find("return_probability"), std::string::npos);
+}
+
 TEST(LidarScene, YamlPrimitivesRepeatAndStrictKeys) {
   YamlMap ok = YamlMap::LoadString(
       "primitives:\n"
@@ -188,6 +260,40 @@ TEST(LidarScene, YamlPrimitivesRepeatAndStrictKeys) {
   EXPECT_THROW(ParseScene(typo), InputError);
   YamlMap bad = YamlMap::LoadString("primitives:\n  - {type: sphere, center: [0,0,0]}\n", "inline");
   EXPECT_THROW(ParseScene(bad), InputError);
+  // Foliage and materials from YAML; their bad values are named.
+  YamlMap veg = YamlMap::LoadString(
+      "primitives:\n"
+      "  - {type: foliage, shape: cylinder, base: [0, 0, 2], radius: 1.5, height: 3, extinction_per_m: 1.0,"
+      " repeat: {count: 3, step: [5, 0, 0]}}\n"
+      "  - {type: foliage, shape: box, center: [0, 5, 0.1], size: [10, 2, 0.2], extinction_per_m: 20}\n"
+      "  - {type: quad, origin: [20, -5, 0], u: [0, 10, 0], v: [0, 0, 3], material: {return_probability: 0.2, transmits: true}}\n",
+      "inline");
+  const Scene v = ParseScene(veg);
+  EXPECT_EQ(v.size(), 5u);
+  EXPECT_TRUE(v.has_volumes());
+  EXPECT_EQ(v.primitive(4).material().return_probability, 0.2);
+  EXPECT_TRUE(v.primitive(4).material().transmits);
+  EXPECT_EQ(v.primitive(0).Kind(), "foliage");
+  auto message = [](const std::string& yaml) {
+    YamlMap m = YamlMap::LoadString(yaml, "inline");
+    try {
+      ParseScene(m);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("primitives:\n  - {type: foliage, shape: cone, base: [0,0,0], extinction_per_m: 1}\n").find("shape"),
+            std::string::npos);
+  EXPECT_NE(message("primitives:\n  - {type: foliage, shape: box, center: [0,0,0], size: [1,1,1], extinction_per_m: -1}\n")
+                .find("extinction_per_m"),
+            std::string::npos);
+  EXPECT_NE(message("primitives:\n  - {type: quad, origin: [0,0,0], u: [1,0,0], v: [0,1,0], material: {return_probability: 1.5}}\n")
+                .find("material.return_probability"),
+            std::string::npos);
+  EXPECT_NE(message("primitives:\n  - {type: quad, origin: [0,0,0], u: [1,0,0], v: [0,1,0], material: {reflect: 1}}\n")
+                .find("material.reflect"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -86,7 +86,7 @@ LidarScan SimulateSweep(const Scene& scene, const LidarConfig& cfg,
       const Eigen::Vector3d d_l(cos_el[b] * ca, cos_el[b] * sa, sin_el[b]);
       const Eigen::Vector3d d_w = T_w_l.linear() * d_l;
       double s;
-      if (!scene.Cast(o, d_w, 1e-6, cfg.max_range_m, s)) continue;
+      if (!scene.CastBeam(o, d_w, 1e-6, cfg.max_range_m, rng, s)) continue;
       if (cfg.dropout_prob > 0 && uni(rng) < cfg.dropout_prob) continue;
       const double r = s + (cfg.range_noise_m > 0 ? noise(rng) : 0.0);
       if (r < cfg.min_range_m || r > cfg.max_range_m) continue;

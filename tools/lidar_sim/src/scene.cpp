@@ -157,6 +157,112 @@ class Cylinder final : public Primitive {
   double r_, h_;
 };
 
+// Foliage volumes: the slab / quadratic spans of a yawed box and a vertical cylinder.
+class FoliageBox final : public Primitive {
+ public:
+  FoliageBox(const Eigen::Vector3d& c, const Eigen::Vector3d& size, double yaw, double sigma)
+      : c_(c), h_(0.5 * size), R_w_box_(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())), sigma_(sigma) {}
+  bool IsVolume() const override { return true; }
+  double Extinction() const override { return sigma_; }
+  bool Intersect(const Eigen::Vector3d&, const Eigen::Vector3d&, double, double, double&) const override {
+    return false;  // no surface
+  }
+  bool Span(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max,
+            double& s_in, double& s_out) const override {
+    const Eigen::Vector3d ol = R_w_box_.transpose() * (o - c_);
+    const Eigen::Vector3d dl = R_w_box_.transpose() * d;
+    double t0 = s_min, t1 = s_max;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(dl[k]) < 1e-15) {
+        if (ol[k] < -h_[k] || ol[k] > h_[k]) return false;
+        continue;
+      }
+      double a = (-h_[k] - ol[k]) / dl[k], b = (h_[k] - ol[k]) / dl[k];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+      if (t0 >= t1) return false;
+    }
+    s_in = t0;
+    s_out = t1;
+    return true;
+  }
+  double Distance(const Eigen::Vector3d& p) const override {  // 0 inside the volume
+    return ((R_w_box_.transpose() * (p - c_)).cwiseAbs() - h_).cwiseMax(0.0).norm();
+  }
+  Aabb Bounds() const override {
+    Aabb b;
+    for (int i = 0; i < 8; ++i)
+      b.Extend(c_ + R_w_box_ * Eigen::Vector3d((i & 1 ? 1 : -1) * h_.x(), (i & 2 ? 1 : -1) * h_.y(),
+                                               (i & 4 ? 1 : -1) * h_.z()));
+    return b;
+  }
+  std::string Kind() const override { return "foliage"; }
+
+ private:
+  Eigen::Vector3d c_, h_;
+  Eigen::Matrix3d R_w_box_;
+  double sigma_;
+};
+
+class FoliageCylinder final : public Primitive {
+ public:
+  FoliageCylinder(const Eigen::Vector3d& base, double r, double h, double sigma)
+      : b_(base), r_(r), h_(h), sigma_(sigma) {}
+  bool IsVolume() const override { return true; }
+  double Extinction() const override { return sigma_; }
+  bool Intersect(const Eigen::Vector3d&, const Eigen::Vector3d&, double, double, double&) const override {
+    return false;
+  }
+  bool Span(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max,
+            double& s_in, double& s_out) const override {
+    double t0 = s_min, t1 = s_max;
+    // Inside the infinite cylinder: A t^2 + B t + C <= 0.
+    const double ox = o.x() - b_.x(), oy = o.y() - b_.y();
+    const double A = d.x() * d.x() + d.y() * d.y();
+    const double C = ox * ox + oy * oy - r_ * r_;
+    if (A > 1e-15) {
+      const double B = 2 * (ox * d.x() + oy * d.y());
+      const double disc = B * B - 4 * A * C;
+      if (disc <= 0) return false;
+      const double sq = std::sqrt(disc);
+      t0 = std::max(t0, (-B - sq) / (2 * A));
+      t1 = std::min(t1, (-B + sq) / (2 * A));
+    } else if (C > 0) {
+      return false;
+    }
+    // Between the base and the top.
+    if (std::abs(d.z()) > 1e-15) {
+      double a = (b_.z() - o.z()) / d.z(), b = (b_.z() + h_ - o.z()) / d.z();
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+    } else if (o.z() < b_.z() || o.z() > b_.z() + h_) {
+      return false;
+    }
+    if (t0 >= t1) return false;
+    s_in = t0;
+    s_out = t1;
+    return true;
+  }
+  double Distance(const Eigen::Vector3d& p) const override {
+    const double rho = std::hypot(p.x() - b_.x(), p.y() - b_.y());
+    const double dz = std::max({b_.z() - p.z(), p.z() - b_.z() - h_, 0.0});
+    return std::hypot(std::max(0.0, rho - r_), dz);
+  }
+  Aabb Bounds() const override {
+    Aabb b;
+    b.Extend(b_ - Eigen::Vector3d(r_, r_, 0));
+    b.Extend(b_ + Eigen::Vector3d(r_, r_, h_));
+    return b;
+  }
+  std::string Kind() const override { return "foliage"; }
+
+ private:
+  Eigen::Vector3d b_;
+  double r_, h_, sigma_;
+};
+
 class Polygon final : public Primitive {
  public:
   explicit Polygon(std::vector<Eigen::Vector3d> v) : v_(std::move(v)) {
@@ -252,6 +358,22 @@ std::unique_ptr<Primitive> MakePolygon(const std::vector<Eigen::Vector3d>& verti
   return std::make_unique<Polygon>(vertices);
 }
 
+std::unique_ptr<Primitive> MakeFoliageCylinder(const Eigen::Vector3d& base, double radius,
+                                               double height, double extinction_per_m) {
+  return std::make_unique<FoliageCylinder>(base, radius, height, extinction_per_m);
+}
+
+std::unique_ptr<Primitive> MakeFoliageBox(const Eigen::Vector3d& center, const Eigen::Vector3d& size,
+                                          double yaw_rad, double extinction_per_m) {
+  return std::make_unique<FoliageBox>(center, size, yaw_rad, extinction_per_m);
+}
+
+std::string Material::Validate() const {
+  if (!(return_probability >= 0 && return_probability <= 1))
+    return "return_probability: must be in [0, 1], is " + std::to_string(return_probability);
+  return "";
+}
+
 Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 Scene::~Scene() = default;
@@ -301,6 +423,11 @@ int Scene::BuildNode(int first, int count) {
 
 void Scene::Build() {
   nodes_.clear();
+  has_volumes_ = has_materials_ = false;
+  for (const auto& p : prims_) {
+    has_volumes_ |= p->IsVolume();
+    has_materials_ |= p->material().return_probability < 1.0;
+  }
   order_.resize(prims_.size());
   for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
   if (!prims_.empty()) BuildNode(0, static_cast<int>(prims_.size()));
@@ -335,6 +462,80 @@ bool Scene::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_mi
   }
   if (hit) s = best;
   return hit;
+}
+
+bool Scene::CastBeam(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max,
+                     std::mt19937_64& rng, double& s) const {
+  if (!has_volumes_ && !has_materials_) return Cast(o, d, s_min, s_max, s);
+  VINS_CHECK(built_, "Scene::Build() must be called after the last Add()");
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  // Volumes first: each crossed foliage volume scatters at an exponential depth (Beer-Lambert);
+  // the earliest such event bounds the surface search.
+  double limit = s_max;
+  bool volume_hit = false;
+  if (has_volumes_ && !nodes_.empty()) {
+    const Eigen::Vector3d inv_d = d.cwiseInverse();
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[stack[--top]];
+      if (!n.box.Hit(o, inv_d, limit)) continue;
+      if (n.left >= 0) {
+        stack[top++] = n.left;
+        stack[top++] = n.right;
+        continue;
+      }
+      for (int i = 0; i < n.count; ++i) {
+        const Primitive& p = *prims_[order_[n.first + i]];
+        double a, b;
+        if (!p.IsVolume() || !p.Span(o, d, s_min, limit, a, b)) continue;
+        const double depth = -std::log(1.0 - uni(rng)) / p.Extinction();
+        if (a + depth < b && a + depth < limit) {
+          limit = a + depth;
+          volume_hit = true;
+        }
+      }
+    }
+  }
+  // Surfaces: the nearest before the volume event, kept with its return probability; a
+  // transmitting one lets the rest of the beams through to whatever lies behind it.
+  double from = s_min;
+  for (int guard = 0; guard < 64; ++guard) {
+    double t;
+    if (!Cast(o, d, from, limit, t)) break;
+    const Primitive* hit = nullptr;  // which surface: the one at t (re-found: Cast returns s only)
+    const Eigen::Vector3d inv_d = d.cwiseInverse();
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0 && !hit) {
+      const Node& n = nodes_[stack[--top]];
+      if (!n.box.Hit(o, inv_d, t + 1e-9)) continue;
+      if (n.left >= 0) {
+        stack[top++] = n.left;
+        stack[top++] = n.right;
+        continue;
+      }
+      for (int i = 0; i < n.count && !hit; ++i) {
+        const Primitive& p = *prims_[order_[n.first + i]];
+        double u;
+        if (!p.IsVolume() && p.Intersect(o, d, from, t + 1e-9, u) && std::abs(u - t) < 1e-9) hit = &p;
+      }
+    }
+    const Material& m = hit ? hit->material() : Material{};
+    if (m.return_probability >= 1.0 || uni(rng) < m.return_probability) {
+      s = t;
+      return true;
+    }
+    if (!m.transmits) return false;  // absorbed: no return at all
+    from = t + 1e-6;
+  }
+  if (volume_hit) {
+    s = limit;
+    return true;
+  }
+  return false;
 }
 
 double Scene::Distance(const Eigen::Vector3d& p) const {

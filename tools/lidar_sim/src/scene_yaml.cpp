@@ -68,10 +68,46 @@ void AddPrimitive(Scene& scene, YamlMap& m, const std::string& type,
                                       {xr[0], yr[1], h(xr[0], yr[1])}};
     for (auto& p : v) p += shift;
     scene.Add(MakePolygon(v));
+  } else if (type == "foliage") {
+    // A volume that scatters beams (Beer-Lambert): shape cylinder (base, radius, height) or
+    // box (center, size, yaw_deg), extinction_per_m sigma > 0.
+    std::string shape;
+    m.Require("shape", shape);
+    const double sigma = ReadPositive(m, "extinction_per_m");
+    if (sigma > 100) m.Fail("extinction_per_m", "must be <= 100 /m (denser is a surface), got " + std::to_string(sigma));
+    if (shape == "cylinder") {
+      const Eigen::Vector3d b = ReadVec3(m, "base");
+      scene.Add(MakeFoliageCylinder(b + shift, ReadPositive(m, "radius"), ReadPositive(m, "height"), sigma));
+    } else if (shape == "box") {
+      double yaw_deg = 0;
+      m.Read("yaw_deg", yaw_deg);
+      const Eigen::Vector3d c = ReadVec3(m, "center"), size = ReadVec3(m, "size");
+      if ((size.array() <= 0).any()) m.Fail("size", "all sizes must be > 0");
+      scene.Add(MakeFoliageBox(c + shift, size, yaw_deg * M_PI / 180.0, sigma));
+    } else {
+      m.Fail("shape", "must be cylinder or box, is '" + shape + "'");
+    }
   } else {
     m.Fail("type", "unknown primitive type '" + type +
-                       "' (expected quad, box, cylinder, polygon, ground)");
+                       "' (expected quad, box, cylinder, polygon, ground, foliage)");
   }
+}
+
+// `material: {return_probability, transmits}` of a surface primitive.
+Material ParseMaterial(YamlMap& m, const std::string& type) {
+  Material mat;
+  if (!m.Has("material")) {
+    m.Accept("material");
+    return mat;
+  }
+  if (type == "foliage") m.Fail("material", "a foliage volume has no surface material");
+  YamlMap mm = m.Child("material");
+  mm.Read("return_probability", mat.return_probability);
+  mm.Read("transmits", mat.transmits);
+  mm.Finish();
+  const std::string why = mat.Validate();
+  if (!why.empty()) mm.Fail(why.substr(0, why.find(':')), why.substr(why.find(':') + 2));
+  return mat;
 }
 
 }  // namespace
@@ -94,7 +130,10 @@ Scene ParseScene(YamlMap& scene_map) {
     } else {
       m.Accept("repeat");
     }
+    const Material mat = ParseMaterial(m, type);
+    const std::size_t first = scene.size();
     for (int i = 0; i < count; ++i) AddPrimitive(scene, m, type, i * step);
+    for (std::size_t k = first; k < scene.size(); ++k) scene.mutable_primitive(k).set_material(mat);
     m.Finish();
   }
   scene_map.Finish();

@@ -6,6 +6,7 @@
 // for map-error evaluation (distance of a point to the nearest surface).
 #include <Eigen/Core>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -21,10 +22,34 @@ struct Aabb {
   double Distance(const Eigen::Vector3d& p) const;  ///< 0 inside
 };
 
-/// One surface primitive. All geometry in the world frame [m].
+/// What a LiDAR beam does at a primitive (scene YAML `material`). The defaults are an opaque,
+/// well-reflecting surface: every beam that meets it returns from it.
+struct Material {
+  /// A beam that meets the surface returns with this probability (dark, wet or specular
+  /// surfaces and glass return less than a matte wall).
+  double return_probability = 1.0;
+  /// A beam that does not return goes on through (glass) instead of being lost (absorbed).
+  bool transmits = false;
+  std::string Validate() const;  ///< "" when valid, else "field: problem"
+};
+
+/// One surface primitive, or a volume (foliage). All geometry in the world frame [m].
 class Primitive {
  public:
   virtual ~Primitive() = default;
+  /// Volumes (foliage) scatter inside (Span), surfaces reflect at Intersect.
+  virtual bool IsVolume() const { return false; }
+  /// Volumes: the ray's path inside, (s_in, s_out) clipped to (s_min, s_max), or false.
+  virtual bool Span(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max,
+                    double& s_in, double& s_out) const {
+    (void)o, (void)d, (void)s_min, (void)s_max, (void)s_in, (void)s_out;
+    return false;
+  }
+  /// [1/m] volumes: the Beer-Lambert extinction coefficient (a beam returns from depth x
+  /// inside with density sigma exp(-sigma x)).
+  virtual double Extinction() const { return 0.0; }
+  const Material& material() const { return material_; }
+  void set_material(const Material& m) { material_ = m; }
   /// Smallest s in (s_min, s_max) with o + s d on the surface (d unit), or false.
   virtual bool Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min,
                          double s_max, double& s) const = 0;
@@ -32,6 +57,9 @@ class Primitive {
   virtual double Distance(const Eigen::Vector3d& p) const = 0;
   virtual Aabb Bounds() const = 0;
   virtual std::string Kind() const = 0;
+
+ private:
+  Material material_;
 };
 
 /// Rectangle origin + a u + b v, a, b in [0, 1] (u, v orthogonal edge vectors).
@@ -45,6 +73,13 @@ std::unique_ptr<Primitive> MakeCylinder(const Eigen::Vector3d& base, double radi
                                         double height);
 /// Planar polygon (vertices coplanar, in order, >= 3).
 std::unique_ptr<Primitive> MakePolygon(const std::vector<Eigen::Vector3d>& vertices);
+/// Foliage (tree crowns, bushes, grass): a volume that scatters beams with extinction
+/// coefficient sigma [1/m] (leaf area density x projection factor G ~ 0.5: crowns 0.5-2 /m).
+/// A vertical cylinder (base, radius, height) or a yawed box (centre, size, yaw).
+std::unique_ptr<Primitive> MakeFoliageCylinder(const Eigen::Vector3d& base, double radius,
+                                               double height, double extinction_per_m);
+std::unique_ptr<Primitive> MakeFoliageBox(const Eigen::Vector3d& center, const Eigen::Vector3d& size,
+                                          double yaw_rad, double extinction_per_m);
 
 class Scene {
  public:
@@ -55,13 +90,22 @@ class Scene {
   void Add(std::unique_ptr<Primitive> p);
   /// Builds the BVH; must be called after the last Add and before Cast/Distance.
   void Build();
-  /// Nearest hit along the unit ray o + s d with s in (s_min, s_max): true and s.
+  /// Nearest surface hit along the unit ray o + s d with s in (s_min, s_max): true and s
+  /// (geometry only: materials and volumes ignored).
   bool Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max,
             double& s) const;
+  /// What a LiDAR beam returns: the first of a volume's scattering (an exponential depth in
+  /// each foliage volume it crosses) and a surface return (kept with the surface's
+  /// return_probability; a transmitting surface lets the rest through). Draws from rng only
+  /// where a volume or a material < 1 is met, so a scene without them gives Cast's answer.
+  bool CastBeam(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max,
+                std::mt19937_64& rng, double& s) const;
+  bool has_volumes() const { return has_volumes_; }
   /// Distance from p to the nearest surface [m].
   double Distance(const Eigen::Vector3d& p) const;
   std::size_t size() const { return prims_.size(); }
   const Primitive& primitive(std::size_t i) const { return *prims_[i]; }
+  Primitive& mutable_primitive(std::size_t i) { return *prims_[i]; }  ///< before Build()
   Aabb Bounds() const;
 
  private:
@@ -76,6 +120,8 @@ class Scene {
   std::vector<int> order_;
   std::vector<Node> nodes_;
   bool built_ = false;
+  bool has_volumes_ = false;
+  bool has_materials_ = false;  ///< some surface returns with probability < 1
 };
 
 }  // namespace vins::lidar_sim
