@@ -500,6 +500,15 @@ bool Scene::CastBeam(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double 
   }
   // Surfaces: the nearest before the volume event, kept with its return probability; a
   // transmitting one lets the rest of the beams through to whatever lies behind it.
+  if (!has_materials_) {  // every surface returns: the nearest one before the volume event
+    double t;
+    if (Cast(o, d, s_min, limit, t)) {
+      s = t;
+      return true;
+    }
+    if (volume_hit) s = limit;
+    return volume_hit;
+  }
   double from = s_min;
   for (int guard = 0; guard < 64; ++guard) {
     double t;
