@@ -22,7 +22,8 @@ Compares, with the same statistics computed the same way on both sides:
   foot forces (real) or the truth contact (simulated). Bar: every torso figure within a
   factor 1.5 of the real one (`torso.pass`); beside it (`torso.info`), p50 / p90 of |mean acc x|
   and |mean acc y| over 1 s windows (speed changes and slow attitude: what a gait classifier's
-  window sees). `--figure PNG` draws the spectra side by side.
+  window sees), and the roll / pitch / yaw RMS in 0.5-5 and 5-20 Hz from go1_trot's mocap poses
+  (stamped at the estimated 57.5 Hz, offset -1.71 s) against the simulated truth. `--figure PNG` draws the spectra side by side.
 Nothing here feeds back into the simulator: it only reports.
 """
 import argparse
@@ -300,6 +301,29 @@ def spectrum(x, rate_hz, seg_s=2.0):
     return np.fft.rfftfreq(n, 1.0 / rate_hz), P * 2 / (rate_hz * np.sum(w**2))
 
 
+MOCAP_RATE_HZ, MOCAP_OFFSET_S = 57.5, -1.71  # estimated (docs/realism.md): mocap yaw vs integrated gyro
+
+
+def roll_pitch_yaw(q_wxyz):
+    w, x, y, z = np.asarray(q_wxyz, float).T
+    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1, 1))
+    yaw = np.unwrap(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+    return np.stack([roll, pitch, yaw], 1)
+
+
+def attitude_figures(t, rpy, window, rate_hz=MOCAP_RATE_HZ):
+    """RMS of roll, pitch, yaw [deg] per band over the window, on a uniform grid at the mocap's
+    rate (the simulated truth is interpolated onto it, so both see the same bandwidth)."""
+    tg = np.arange(window[0], window[1], 1.0 / rate_hz)
+    a = np.stack([np.interp(tg, t, rpy[:, k]) for k in range(3)], 1)
+    out = {}
+    for lo, hi in ((0.5, 5.0), (5.0, 20.0)):
+        b = band_pass(a, rate_hz, lo, hi)
+        out[f"attitude_band_{lo:g}_{hi:g}_hz_deg"] = [float(v) for v in np.sqrt(np.mean(b**2, axis=0)) * 180 / np.pi]
+    return out
+
+
 def real_go1_trot(real_dir):
     fn = os.path.join(real_dir, "go1_trot", "go1_trot_torso.csv")
     if not os.path.exists(fn):
@@ -317,6 +341,11 @@ def real_go1_trot(real_dir):
         stance.append(c[(t >= window[0]) & (t <= window[1])].mean())
     fig = torso_figures(t, acc, gyro, rate, window, td_fl, float(np.mean(stance)))
     fig["file"] = os.path.relpath(fn, real_dir)
+    mocap = os.path.join(real_dir, "go1_trot", "go1_trot_mocap.csv")
+    if os.path.exists(mocap):
+        m = np.genfromtxt(mocap, delimiter=",", names=True)
+        tm = np.arange(len(m)) / MOCAP_RATE_HZ + MOCAP_OFFSET_S
+        fig["attitude"] = attitude_figures(tm, roll_pitch_yaw(np.stack([m["q_w"], m["q_x"], m["q_y"], m["q_z"]], 1)), window)
     return fig, (t, acc, gyro, rate, window)
 
 
@@ -328,6 +357,7 @@ def sim_torso(path):
         acc, gyro = f["torso/acc"][:], f["torso/gyro"][:]
         rate = float(f["torso"].attrs["rate_hz"])
         tau = f["truth/tau"][:]
+        q_w_torso = f["truth/q_w_torso"][:]
         contact = f["truth/foot_contact"][:].astype(bool)
         o = f["truth"].attrs["torso_clock_offset_s"]
         dr = f["truth"].attrs["torso_clock_drift_ppm"]
@@ -339,6 +369,7 @@ def sim_torso(path):
     mt = (t_of_tau >= window[0]) & (t_of_tau <= window[1])
     fig = torso_figures(t, acc, gyro, rate, window, td, float(c[mt].mean()))
     fig["file"] = os.path.basename(path)
+    fig["attitude"] = attitude_figures(t_of_tau, roll_pitch_yaw(q_w_torso), window)
     return fig, (t, acc, gyro, rate, window)
 
 
@@ -351,6 +382,12 @@ def compare_torso(sim, real, factor=TORSO_FACTOR):
     rows, info, ok = {}, {}, True
     for k, rv in real.items():
         if k in ("file", "window_s", "rate_hz"):
+            continue
+        if k == "attitude":  # mocap: reported beside the bar (its timing is estimated)
+            for ak, av in rv.items():
+                for i, axis in enumerate(("roll", "pitch", "yaw")):
+                    sv = sim.get("attitude", {}).get(ak, [None] * 3)[i]
+                    info[f"{ak}_{axis}"] = {"sim": sv, "real": av[i], "ratio": sv / av[i] if sv is not None and av[i] else None}
             continue
         if k.startswith(TORSO_INFO_PREFIXES):
             info[k] = {"sim": sim.get(k), "real": rv,
