@@ -290,6 +290,47 @@ TEST(SimMotion, TrotsOnTheSpot) {
   EXPECT_THROW(Trajectory::Build(r, {}, GaitTable::Go1Defaults(), 2), InputError);
 }
 
+// Stride-to-stride variability: the touchdown intervals and the swing clearance vary by about the
+// configured amounts; off, a steady segment's strides repeat.
+TEST(SimMotion, StridesVaryInTimingAndClearance) {
+  Route r;
+  r.waypoints_w = {{0, 0}, {60, 0}};
+  r.schedule = {{Gait::kWalk, 40.0, 0.6, 0.0}};
+  MotionOptions steady, varied;
+  steady.speed_variation = varied.speed_variation = 0.0;
+  varied.stride_frequency_variation = 0.15;
+  varied.swing_height_cv = 0.2;
+  auto stats = [&](const MotionOptions& o, double* period_cv, double* clearance_cv) {
+    const Trajectory t = Trajectory::Build(r, o, GaitTable::Go1Defaults(), 6);
+    std::vector<double> per, clear;
+    const auto& st = t.foot_strides();
+    for (size_t k = 5; k + 5 < st.size(); ++k) {
+      per.push_back(st[k + 1].tau_touchdown - st[k].tau_touchdown);
+      double zmax = -1e9;
+      for (double tau = st[k].tau_liftoff; tau < st[k].tau_end; tau += 0.002)
+        zmax = std::max(zmax, t.FootPose(tau).p_w.z());
+      clear.push_back(zmax);
+    }
+    auto cv = [](const std::vector<double>& v) {
+      double m = 0, m2 = 0;
+      for (double x : v) m += x / v.size(), m2 += x * x / v.size();
+      return std::sqrt(std::max(0.0, m2 - m * m)) / m;
+    };
+    *period_cv = cv(per);
+    *clearance_cv = cv(clear);
+  };
+  double p0, c0, p1, c1;
+  stats(steady, &p0, &c0);
+  stats(varied, &p1, &c1);
+  EXPECT_LT(p0, 0.01);
+  EXPECT_GT(p1, 0.03);
+  EXPECT_LT(p1, 0.15);
+  EXPECT_GT(c1, c0 + 0.05) << "clearance " << c0 << " -> " << c1;
+  MotionOptions bad = varied;
+  bad.swing_height_cv = 1.5;
+  EXPECT_THROW(Trajectory::Build(r, bad, GaitTable::Go1Defaults(), 6), InputError);
+}
+
 TEST(SimMotion, InvalidRouteRejected) {
   Route r = TestRoute(Gait::kUphill, 0.4, -5.0);  // uphill with a negative slope
   EXPECT_THROW(Trajectory::Build(r, {}, GaitTable::Go1Defaults(), 1), InputError);

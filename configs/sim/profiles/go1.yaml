@@ -32,8 +32,11 @@
 #   to the IMU clock, estimated by matching the mocap yaw to the integrated gyro: RMS mismatch
 #   0.072 rad over the 6.3 rad of turning): the robot slows before each corner and turns it
 #   nearly on the spot (motion: turn_*).
-# - the stride statistics not measured here (swing height, touchdown speed, impact time) stay
-#   those of gait_sessions.yaml.
+# - the swing clearance from the joint angles (q_*: planar leg forward kinematics, thigh and
+#   calf 0.213 m): 0.085-0.087 m per leg (median per stride, swing max - stance p10 of the foot
+#   below the hip); the simulated foot IMU measured the same way against the torso centre gives
+#   0.072 m for swing_height_m 0.06, hence 0.075 for walk (the slopes keep theirs). The stride
+#   statistics not measured here (touchdown speed, impact time) stay those of gait_sessions.yaml.
 # The four gait classes keep seed 000's labels; the footfall each uses on a Go1:
 # - walk, uphill, downhill: the trot measured above (the Go1 trots at walking speed), with the
 #   fixed gait period; on slopes the same vibration and attitude (not measured on a slope).
@@ -51,6 +54,14 @@ motion:
   turn_yaw_rate_max_rads: 1.4     # p99 of the gyro's yaw rate (0.1 s mean) in the turns: 1.41
   turn_anticipation_m: 0.3        # the mocap speed falls from 0.76 (median on the straights) to
                                   # 0.25 m/s (median while |yaw rate| > 1 rad/s) over ~0.5 m
+  stride_frequency_variation: 0.15  # stride-to-stride timing: the four feet's touchdown intervals
+                                  # (force, steady trot) have a CV of 0.026-0.108 (median 0.06);
+                                  # 0.15 gives 0.058 on the simulated foot (seeds 1-3)
+  stride_frequency_variation_period_s: 2   # assumed: a few strides
+  swing_height_cv: 0.08           # clearance per stride from the joint angles (planar leg FK,
+                                  # swing max - stance p10 of the foot below the hip): CV 0.06-0.22
+                                  # (median ~0.12); the simulated foot IMU's clearance, computed
+                                  # against the torso, varies by 0.095 already: sqrt(0.12^2 - 0.095^2)
   torso_vibration:
     burst_floor: 0.35         # floor / (floor + 2 peak) = 0.24: 1.0 / 4.2 (z, 100-140 ms against 0-20 ms)
     burst_peak: 0.55          # per leg; a diagonal pair lands together
@@ -76,7 +87,7 @@ gaits:
     freq_hz_at_rest: 2.016            # 1 / 0.496 s
     freq_hz_per_mps: 0.0
     speed_mps: [0.25, 0.8]
-    swing_height_m: 0.06
+    swing_height_m: 0.075               # the joint angles give 0.086 m below the hip (swing max - stance p10)
     touchdown_speed_mps: 0.25
     impact_s: 0.012
     roll_amp_deg: 0.18

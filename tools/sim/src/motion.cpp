@@ -83,6 +83,8 @@ struct Trajectory::Impl {
   std::vector<double> bound;  // [s] bound[i] = start of segment i, bound[n] = end of motion
   double t_move = 0, t_stop = 0, t_end = 0;
   std::vector<double> var_amp, var_w, var_phase;  // slow speed variation
+  std::vector<double> fvar_amp, fvar_w, fvar_phase;  // stride frequency variation (empty: off)
+  std::uint64_t seed = 0;
   double phase_scale = 1.0;
   std::vector<double> seg_time_scale;  // per segment: planned duration x this (turn slowing)
 
@@ -150,7 +152,9 @@ struct Trajectory::Impl {
     int a, b;
     double w;
     Blend(tau, a, b, w);
-    return Envelope(tau) * FreqNominal(tau, a, b, w);
+    double e = 0;
+    for (size_t j = 0; j < fvar_amp.size(); ++j) e += fvar_amp[j] * std::sin(fvar_w[j] * tau + fvar_phase[j]);
+    return Envelope(tau) * FreqNominal(tau, a, b, w) * (1 + e);
   }
   double SlopeAtS(double s) const {
     double th = route.schedule[0].slope_deg * kDeg;
@@ -380,7 +384,8 @@ void Trajectory::Impl::BuildProgress(bool turn_limited) {
   vu_of_tau = UniformQuintic(0.0, dt, vu, dvu, ddvu);
 }
 
-void Trajectory::Impl::Build(std::uint64_t seed) {
+void Trajectory::Impl::Build(std::uint64_t seed_in) {
+  seed = seed_in;
   n_seg = static_cast<int>(route.schedule.size());
   seg_time_scale.assign(n_seg, 1.0);
   // Slow speed variation: three sinusoids with periods around speed_variation_period_s.
@@ -390,6 +395,14 @@ void Trajectory::Impl::Build(std::uint64_t seed) {
     var_amp.push_back(opt.speed_variation / 3.0);
     var_w.push_back(2 * M_PI / (opt.speed_variation_period_s * (0.5 + 1.5 * uni(rng))));
     var_phase.push_back(2 * M_PI * uni(rng));
+  }
+  if (opt.stride_frequency_variation > 0) {  // its own stream: the draws above stay as they were
+    std::mt19937_64 frng(seed ^ 0xf4e9a11cULL);
+    for (int j = 0; j < 3; ++j) {
+      fvar_amp.push_back(opt.stride_frequency_variation / 3.0);
+      fvar_w.push_back(2 * M_PI / (opt.stride_frequency_variation_period_s * (0.5 + 1.5 * uni(frng))));
+      fvar_phase.push_back(2 * M_PI * uni(frng));
+    }
   }
 
   BuildProgress(false);
@@ -570,6 +583,9 @@ void Trajectory::Impl::IntegrateTurnLimitedProgress(double dt, std::vector<doubl
 
 void Trajectory::Impl::BuildStrides() {
   const double phi_end = phi_of_tau.y().back();
+  std::mt19937_64 srng(seed ^ 0x5a1e6c3dULL);  // per-stride clearance (drawn only when on)
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double log_sd = std::sqrt(std::log(1 + opt.swing_height_cv * opt.swing_height_cv));
   auto freq_at = [&](double t) { return Deriv([&](double x) { return phi_of_tau(x); }, t, 1e-4); };
   for (int k = 0;; ++k) {
     const double td = (k == 0) ? 0.0 : TauAtPhase(k);
@@ -600,6 +616,7 @@ void Trajectory::Impl::BuildStrides() {
       ex.arrive_dz = 0.5 * ex.v_td * ex.impact_s;
     }
     ex.swing_h = g.swing_height_m;
+    if (opt.swing_height_cv > 0) ex.swing_h *= std::exp(log_sd * normal(srng) - 0.5 * log_sd * log_sd);
     strides.push_back(st);
     extra.push_back(ex);
     // Tilt reference at touchdown (before any rolling).
@@ -636,6 +653,10 @@ bool MotionOptions::IsValid(std::string* why) const {
     return fail("turn_yaw_rate_max_rads must be 0 (off) or in [0.1, 10]");
   if (!(turn_anticipation_m > 0.01 && turn_anticipation_m < 20))
     return fail("turn_anticipation_m must be in (0.01, 20)");
+  if (!(stride_frequency_variation >= 0 && stride_frequency_variation < 0.5))
+    return fail("stride_frequency_variation must be in [0, 0.5)");
+  if (!(stride_frequency_variation_period_s > 0.5)) return fail("stride_frequency_variation_period_s must be > 0.5");
+  if (!(swing_height_cv >= 0 && swing_height_cv < 1)) return fail("swing_height_cv must be in [0, 1)");
   std::string vib;
   if (!torso_vibration.IsValid(&vib)) return fail("torso_vibration." + vib);
   return true;

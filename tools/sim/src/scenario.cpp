@@ -101,6 +101,9 @@ MotionOptions ParseMotion(YamlMap m, MotionOptions o) {
   m.Read("grid_dt_s", o.grid_dt_s);
   m.Read("turn_yaw_rate_max_rads", o.turn_yaw_rate_max_rads);
   m.Read("turn_anticipation_m", o.turn_anticipation_m);
+  m.Read("stride_frequency_variation", o.stride_frequency_variation);
+  m.Read("stride_frequency_variation_period_s", o.stride_frequency_variation_period_s);
+  m.Read("swing_height_cv", o.swing_height_cv);
   m.Finish();
   std::string why;
   if (!o.IsValid(&why)) throw InputError(m.file(), m.KeyPath(""), why);

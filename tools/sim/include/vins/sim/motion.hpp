@@ -78,6 +78,12 @@ struct MotionOptions {
   /// robot turns tight corners nearly on the spot); 0: off, the planned speed everywhere.
   double turn_yaw_rate_max_rads = 0.0;
   double turn_anticipation_m = 0.3;  ///< [m] how far before a turn the slowing starts (sigma)
+  /// [-] stride-to-stride timing: the stride frequency times 1 + a slow random variation of this
+  /// relative amplitude (three sinusoids around stride_frequency_variation_period_s); 0: off
+  double stride_frequency_variation = 0.0;
+  double stride_frequency_variation_period_s = 2.0;  ///< [s]
+  /// [-] coefficient of variation of each stride's swing clearance (lognormal); 0: off
+  double swing_height_cv = 0.0;
   /// Random torso vibration (stride-to-stride variability, frame vibration, touchdown bursts)
   /// added to the smooth torso pose; none by default (torso_vibration.hpp).
   TorsoVibrationParams torso_vibration;
