@@ -58,8 +58,8 @@ TEST(LidarScene, BvhCastEqualsBruteForce) {
   }
 }
 
-TEST(LidarModel, StaticSweepMeasuresTheRightRangesAndTimes) {
-  Scene scene;  // a 10 m x 10 m room, 3 m high, LiDAR in the middle
+// A 10 m x 10 m room, 3 m high, around the origin.
+void AddRoom(Scene& scene) {
   scene.Add(MakeQuad({-5, -5, 0}, {10, 0, 0}, {0, 10, 0}));
   scene.Add(MakeQuad({-5, -5, 3}, {10, 0, 0}, {0, 10, 0}));
   scene.Add(MakeQuad({5, -5, 0}, {0, 10, 0}, {0, 0, 3}));
@@ -67,6 +67,11 @@ TEST(LidarModel, StaticSweepMeasuresTheRightRangesAndTimes) {
   scene.Add(MakeQuad({-5, 5, 0}, {10, 0, 0}, {0, 0, 3}));
   scene.Add(MakeQuad({-5, -5, 0}, {10, 0, 0}, {0, 0, 3}));
   scene.Build();
+}
+
+TEST(LidarModel, StaticSweepMeasuresTheRightRangesAndTimes) {
+  Scene scene;  // a 10 m x 10 m room, 3 m high, LiDAR in the middle
+  AddRoom(scene);
   LidarConfig cfg;
   cfg.range_noise_m = 0;
   cfg.dropout_prob = 0;
@@ -96,13 +101,7 @@ TEST(LidarModel, StaticSweepMeasuresTheRightRangesAndTimes) {
 // offsets stay the sensor's.
 TEST(LidarModel, FiringOrderStartAzimuthAndStampJitter) {
   Scene scene;  // a closed room around the sensor
-  scene.Add(MakeQuad({-5, -5, 0}, {10, 0, 0}, {0, 10, 0}));
-  scene.Add(MakeQuad({-5, -5, 3}, {10, 0, 0}, {0, 10, 0}));
-  scene.Add(MakeQuad({5, -5, 0}, {0, 10, 0}, {0, 0, 3}));
-  scene.Add(MakeQuad({-5, -5, 0}, {0, 10, 0}, {0, 0, 3}));
-  scene.Add(MakeQuad({-5, 5, 0}, {10, 0, 0}, {0, 0, 3}));
-  scene.Add(MakeQuad({-5, -5, 0}, {10, 0, 0}, {0, 0, 3}));
-  scene.Build();
+  AddRoom(scene);
   LidarConfig cfg;
   cfg.range_noise_m = 0;
   cfg.dropout_prob = 0;

@@ -21,6 +21,39 @@ double SegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (a + t * ab - p).norm();
 }
 
+// Narrows [t0, t1] to where the ray (ol, dl), in a box's own frame, is inside the half-sizes h
+// (slab test); false once the interval is empty.
+bool SlabInterval(const Eigen::Vector3d& ol, const Eigen::Vector3d& dl, const Eigen::Vector3d& h,
+                  double& t0, double& t1) {
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(dl[k]) < 1e-15) {
+      if (ol[k] < -h[k] || ol[k] > h[k]) return false;
+      continue;
+    }
+    double a = (-h[k] - ol[k]) / dl[k], b = (h[k] - ol[k]) / dl[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+Aabb YawedBoxBounds(const Eigen::Vector3d& c, const Eigen::Vector3d& h, const Eigen::Matrix3d& R_w_box) {
+  Aabb b;
+  for (int i = 0; i < 8; ++i)
+    b.Extend(c + R_w_box * Eigen::Vector3d((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(),
+                                           (i & 4 ? 1 : -1) * h.z()));
+  return b;
+}
+
+Aabb CylinderBounds(const Eigen::Vector3d& base, double r, double h) {
+  Aabb b;
+  b.Extend(base - Eigen::Vector3d(r, r, 0));
+  b.Extend(base + Eigen::Vector3d(r, r, h));
+  return b;
+}
+
 class Quad final : public Primitive {
  public:
   Quad(const Eigen::Vector3d& o, const Eigen::Vector3d& u, const Eigen::Vector3d& v)
@@ -65,17 +98,7 @@ class Box final : public Primitive {
     const Eigen::Vector3d ol = R_w_box_.transpose() * (o - c_);
     const Eigen::Vector3d dl = R_w_box_.transpose() * d;
     double t0 = -kInf, t1 = kInf;
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(dl[k]) < 1e-15) {
-        if (ol[k] < -h_[k] || ol[k] > h_[k]) return false;
-        continue;
-      }
-      double a = (-h_[k] - ol[k]) / dl[k], b = (h_[k] - ol[k]) / dl[k];
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
-      if (t0 > t1) return false;
-    }
+    if (!SlabInterval(ol, dl, h_, t0, t1)) return false;
     // Surface hits: the entry point, or the exit point when starting inside.
     if (t0 > s_min && t0 < s_max) { s = t0; return true; }
     if (t1 > s_min && t1 < s_max) { s = t1; return true; }
@@ -86,15 +109,7 @@ class Box final : public Primitive {
     if ((q.array() <= 0).all()) return -q.maxCoeff();  // inside: distance to nearest face
     return q.cwiseMax(0.0).norm();
   }
-  Aabb Bounds() const override {
-    Aabb b;
-    for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector3d corner((i & 1 ? 1 : -1) * h_.x(), (i & 2 ? 1 : -1) * h_.y(),
-                                   (i & 4 ? 1 : -1) * h_.z());
-      b.Extend(c_ + R_w_box_ * corner);
-    }
-    return b;
-  }
+  Aabb Bounds() const override { return YawedBoxBounds(c_, h_, R_w_box_); }
   std::string Kind() const override { return "box"; }
 
  private:
@@ -144,12 +159,7 @@ class Cylinder final : public Primitive {
     const double d_top = std::hypot(std::max(0.0, rho - r_), z - h_);
     return std::min(d_side, d_top);
   }
-  Aabb Bounds() const override {
-    Aabb b;
-    b.Extend(b_ - Eigen::Vector3d(r_, r_, 0));
-    b.Extend(b_ + Eigen::Vector3d(r_, r_, h_));
-    return b;
-  }
+  Aabb Bounds() const override { return CylinderBounds(b_, r_, h_); }
   std::string Kind() const override { return "cylinder"; }
 
  private:
@@ -172,17 +182,7 @@ class FoliageBox final : public Primitive {
     const Eigen::Vector3d ol = R_w_box_.transpose() * (o - c_);
     const Eigen::Vector3d dl = R_w_box_.transpose() * d;
     double t0 = s_min, t1 = s_max;
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(dl[k]) < 1e-15) {
-        if (ol[k] < -h_[k] || ol[k] > h_[k]) return false;
-        continue;
-      }
-      double a = (-h_[k] - ol[k]) / dl[k], b = (h_[k] - ol[k]) / dl[k];
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
-      if (t0 >= t1) return false;
-    }
+    if (!SlabInterval(ol, dl, h_, t0, t1) || t0 >= t1) return false;
     s_in = t0;
     s_out = t1;
     return true;
@@ -190,13 +190,7 @@ class FoliageBox final : public Primitive {
   double Distance(const Eigen::Vector3d& p) const override {  // 0 inside the volume
     return ((R_w_box_.transpose() * (p - c_)).cwiseAbs() - h_).cwiseMax(0.0).norm();
   }
-  Aabb Bounds() const override {
-    Aabb b;
-    for (int i = 0; i < 8; ++i)
-      b.Extend(c_ + R_w_box_ * Eigen::Vector3d((i & 1 ? 1 : -1) * h_.x(), (i & 2 ? 1 : -1) * h_.y(),
-                                               (i & 4 ? 1 : -1) * h_.z()));
-    return b;
-  }
+  Aabb Bounds() const override { return YawedBoxBounds(c_, h_, R_w_box_); }
   std::string Kind() const override { return "foliage"; }
 
  private:
@@ -250,12 +244,7 @@ class FoliageCylinder final : public Primitive {
     const double dz = std::max({b_.z() - p.z(), p.z() - b_.z() - h_, 0.0});
     return std::hypot(std::max(0.0, rho - r_), dz);
   }
-  Aabb Bounds() const override {
-    Aabb b;
-    b.Extend(b_ - Eigen::Vector3d(r_, r_, 0));
-    b.Extend(b_ + Eigen::Vector3d(r_, r_, h_));
-    return b;
-  }
+  Aabb Bounds() const override { return CylinderBounds(b_, r_, h_); }
   std::string Kind() const override { return "foliage"; }
 
  private:
