@@ -151,6 +151,59 @@ TEST(LidarModel, FiringOrderStartAzimuthAndStampJitter) {
   EXPECT_NE(cfg.Validate().find("laser_firing_interval_s"), std::string::npos);
 }
 
+// People and vehicles: seen where they are at each beam's time, in front of the static scene;
+// they walk their path there and back; a person faster than 3 m/s is a named error.
+TEST(LidarModel, MoversAreSeenWhereTheyAreAtEachBeamsTime) {
+  Scene scene;
+  AddRoom(scene);  // walls at +-5 m
+  Mover person;
+  person.path_w = {{3, -4}, {3, 4}};  // crosses in front of the sensor, 3 m ahead
+  person.speed_mps = 2.0;
+  Mover car;
+  car.shape = "vehicle";
+  car.path_w = {{-3, 4}, {-3, -4}};
+  car.speed_mps = 8.0;
+  car.size_m = Eigen::Vector3d(1.0, 0.8, 1.2);
+  ASSERT_EQ(person.Validate(), "");
+  ASSERT_EQ(car.Validate(), "");
+  const Movers movers({person, car});
+  // There and back along the 8 m path at 2 m/s: halfway at 2 s, at the far end at 4 s, back at
+  // y = 2 at 5 s.
+  EXPECT_NEAR(movers.Position(0, 2.0).y(), 0.0, 1e-9);
+  EXPECT_NEAR(movers.Position(0, 4.0).y(), 4.0, 1e-9);
+  EXPECT_NEAR(movers.Position(0, 5.0).y(), 2.0, 1e-9);
+  LidarConfig cfg;
+  cfg.range_noise_m = 0;
+  cfg.dropout_prob = 0;
+  cfg.p_b_lidar = Eigen::Vector3d(0, 0, 0);
+  const auto pose = [](double) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(0, 0, 1.0);
+    return T;
+  };
+  std::mt19937_64 rng(1);
+  const double tau0 = 1.0;  // the person at y = -4 + 1 s x 2 m/s = -2, the car at y = 4 - 8 = -4
+  const LidarScan scan = SimulateSweep(scene, cfg, pose, tau0, tau0, rng, &movers);
+  int on_person = 0, on_car = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector3d p = scan.xyz.row(static_cast<Eigen::Index>(i)).cast<double>().transpose();
+    const double t = tau0 + scan.dt[i];
+    const Eigen::Vector3d c = movers.Position(0, t), v = movers.Position(1, t);
+    if (std::hypot(p.x() - c.x(), p.y() - c.y()) < 0.25 + 1e-4 && p.z() + 1.0 <= 1.75 + 1e-6) ++on_person;
+    if (std::abs(p.x() - v.x()) <= 0.4 + 1e-4 && std::abs(p.y() - v.y()) <= 0.5 + 1e-4) ++on_car;
+  }
+  EXPECT_GT(on_person, 50) << "the person is in the sweep where it was at each beam's time";
+  EXPECT_GT(on_car, 50);
+  const LidarScan without = SimulateSweep(scene, cfg, pose, tau0, tau0, rng);
+  EXPECT_EQ(without.size(), scan.size()) << "a closed room: every beam returns either way";
+  Mover runner = person;
+  runner.speed_mps = 4.0;
+  EXPECT_NE(runner.Validate().find("speed_mps"), std::string::npos);
+  runner = person;
+  runner.shape = "horse";
+  EXPECT_NE(runner.Validate().find("shape"), std::string::npos);
+}
+
 TEST(LidarModel, SweepRateOnOneCoreIsAtLeast20PerSecond) {
   Scene scene;
   scene.Add(MakeQuad({-60, -60, 0}, {120, 0, 0}, {0, 120, 0}));

@@ -47,7 +47,8 @@ Eigen::Isometry3d LidarConfig::T_b_lidar() const {
 
 LidarScan SimulateSweep(const Scene& scene, const LidarConfig& cfg,
                         const std::function<Eigen::Isometry3d(double)>& T_w_b, double tau0,
-                        double t0, std::mt19937_64& rng) {
+                        double t0, std::mt19937_64& rng, const Movers* movers) {
+  const bool moving = movers && !movers->empty();
   const int cols = cfg.columns();
   const Eigen::Isometry3d T_b_l = cfg.T_b_lidar();
   std::vector<double> cos_el(cfg.beams), sin_el(cfg.beams);
@@ -86,7 +87,13 @@ LidarScan SimulateSweep(const Scene& scene, const LidarConfig& cfg,
       const Eigen::Vector3d d_l(cos_el[b] * ca, cos_el[b] * sa, sin_el[b]);
       const Eigen::Vector3d d_w = T_w_l.linear() * d_l;
       double s;
-      if (!scene.CastBeam(o, d_w, 1e-6, cfg.max_range_m, rng, s)) continue;
+      bool hit = scene.CastBeam(o, d_w, 1e-6, cfg.max_range_m, rng, s);
+      double s_mover;
+      if (moving && movers->Cast(o, d_w, tau0 + dt, 1e-6, hit ? s : cfg.max_range_m, s_mover)) {
+        s = s_mover;  // a person or vehicle in front of the static scene
+        hit = true;
+      }
+      if (!hit) continue;
       if (cfg.dropout_prob > 0 && uni(rng) < cfg.dropout_prob) continue;
       const double r = s + (cfg.range_noise_m > 0 ? noise(rng) : 0.0);
       if (r < cfg.min_range_m || r > cfg.max_range_m) continue;

@@ -73,6 +73,25 @@ ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& 
     const std::string e = L.Validate();
     if (!e.empty()) throw InputError(path, "lidar", e);
   }
+  for (YamlMap& m : root.ChildList("movers")) {  // people and vehicles (movers.hpp)
+    Mover mv;
+    m.Read("shape", mv.shape);
+    if (mv.shape == "vehicle") mv.size_m = Eigen::Vector3d(4.5, 1.8, 1.5);  // a car
+    std::vector<std::vector<double>> p;
+    m.Require("path", p);
+    for (const auto& q : p) {
+      if (q.size() != 2) m.Fail("path", "each point must be [x, y]");
+      mv.path_w.emplace_back(q[0], q[1]);
+    }
+    m.Read("speed_mps", mv.speed_mps);
+    m.Read("start_s", mv.start_s);
+    m.Read("z0_m", mv.z0_m);
+    ReadVec3(m, "size_m", mv.size_m);
+    m.Finish();
+    const std::string why = mv.Validate();
+    if (!why.empty()) m.Fail(why.substr(0, why.find(':')), why.substr(why.find(':') + 2));
+    c.movers.push_back(mv);
+  }
   root.Finish();
   return c;
 }
@@ -96,10 +115,11 @@ Sequence SimulateSequence(const ScenarioConfig& cfg, const Scene& scene) {
   const double sweep = cfg.lidar.sweep_s();
   const auto pose = [&](double tau) { return ToIso(traj.TorsoPose(tau)); };
   const double tau_end = traj.duration();
+  const Movers movers(cfg.movers);
   for (long k = 0;; ++k) {
     const double tau0 = k * sweep;
     if (tau0 + sweep > tau_end) break;
-    seq.scans.push_back(SimulateSweep(scene, cfg.lidar, pose, tau0, torso_clock.ToTorso(tau0), rng));
+    seq.scans.push_back(SimulateSweep(scene, cfg.lidar, pose, tau0, torso_clock.ToTorso(tau0), rng, &movers));
   }
   return seq;
 }

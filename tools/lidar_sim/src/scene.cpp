@@ -21,8 +21,8 @@ double SegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (a + t * ab - p).norm();
 }
 
-// Narrows [t0, t1] to where the ray (ol, dl), in a box's own frame, is inside the half-sizes h
-// (slab test); false once the interval is empty.
+}  // namespace
+
 bool SlabInterval(const Eigen::Vector3d& ol, const Eigen::Vector3d& dl, const Eigen::Vector3d& h,
                   double& t0, double& t1) {
   for (int k = 0; k < 3; ++k) {
@@ -38,6 +38,8 @@ bool SlabInterval(const Eigen::Vector3d& ol, const Eigen::Vector3d& dl, const Ei
   }
   return true;
 }
+
+namespace {
 
 Aabb YawedBoxBounds(const Eigen::Vector3d& c, const Eigen::Vector3d& h, const Eigen::Matrix3d& R_w_box) {
   Aabb b;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "vins/lidar_sim/movers.hpp"
 #include "vins/lidar_sim/scene.hpp"
 
 namespace vins::lidar_sim {
@@ -58,9 +59,10 @@ struct LidarScan {
 };
 
 /// Casts one sweep. `T_w_b(tau)` gives the torso pose at true time tau; the sweep starts at
-/// tau0 and is stamped t0 (torso clock). Deterministic for a given rng state.
+/// tau0 and is stamped t0 (torso clock). `movers` (people, vehicles) are seen at each beam's
+/// time. Deterministic for a given rng state.
 LidarScan SimulateSweep(const Scene& scene, const LidarConfig& cfg,
                         const std::function<Eigen::Isometry3d(double)>& T_w_b, double tau0,
-                        double t0, std::mt19937_64& rng);
+                        double t0, std::mt19937_64& rng, const Movers* movers = nullptr);
 
 }  // namespace vins::lidar_sim

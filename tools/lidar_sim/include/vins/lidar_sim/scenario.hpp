@@ -23,6 +23,7 @@ struct ScenarioConfig {
   sim::Route route;
   LidarConfig lidar;
   std::string profile_override;  ///< vins_simulate --profile, for the provenance text
+  std::vector<Mover> movers;     ///< people and vehicles (`movers`), not in the true surfaces
 };
 
 /// Parses a scenario file (strict keys); the scene is returned separately.

@@ -22,6 +22,11 @@ struct Aabb {
   double Distance(const Eigen::Vector3d& p) const;  ///< 0 inside
 };
 
+/// Narrows [t0, t1] to where the ray ol + t dl, in a box's own frame, is inside the half-sizes h
+/// (slab test); false once the interval is empty.
+bool SlabInterval(const Eigen::Vector3d& ol, const Eigen::Vector3d& dl, const Eigen::Vector3d& h,
+                  double& t0, double& t1);
+
 /// What a LiDAR beam does at a primitive (scene YAML `material`). The defaults are an opaque,
 /// well-reflecting surface: every beam that meets it returns from it.
 struct Material {
