@@ -78,11 +78,25 @@ LidarScan SimulateSweep(const Scene& scene, const LidarConfig& cfg,
   for (int c = 0; c < cols; ++c) {
     const double dt_col = c * col_dt;
     Eigen::Isometry3d T_w_l = T_w_b(tau0 + dt_col) * T_b_l;
+    // Per-laser firing: the pose between this column's start and the next one's, interpolated
+    // (55 us apart: the motion is linear there to far below a micrometre).
+    Eigen::Isometry3d T_next = T_w_l;
+    Eigen::Quaterniond q0 = Eigen::Quaterniond::Identity(), q1 = q0;
+    if (per_laser) {
+      T_next = T_w_b(tau0 + dt_col + col_dt) * T_b_l;
+      q0 = Eigen::Quaterniond(T_w_l.linear());
+      q1 = Eigen::Quaterniond(T_next.linear());
+    }
+    const Eigen::Isometry3d T_col = T_w_l;
     const double az = az0 + c * cfg.azimuth_step_deg * M_PI / 180.0;  // counter-clockwise from +x
     const double ca = std::cos(az), sa = std::sin(az);
     for (int b = 0; b < cfg.beams; ++b) {
       const double dt = dt_col + ring_dt[b];
-      if (per_laser) T_w_l = T_w_b(tau0 + dt) * T_b_l;  // each laser from the pose at its firing
+      if (per_laser) {  // each laser from the pose at its firing
+        const double f = ring_dt[b] / col_dt;
+        T_w_l.linear() = q0.slerp(f, q1).toRotationMatrix();
+        T_w_l.translation() = (1 - f) * T_col.translation() + f * T_next.translation();
+      }
       const Eigen::Vector3d o = T_w_l.translation();
       const Eigen::Vector3d d_l(cos_el[b] * ca, cos_el[b] * sa, sin_el[b]);
       const Eigen::Vector3d d_w = T_w_l.linear() * d_l;
