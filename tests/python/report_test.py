@@ -164,6 +164,25 @@ def check_error_magnification():
     assert vins_report.error_magnification(100.0, 0.0) is None and vins_report.error_magnification(0.0, 1.0) is None
 
 
+def check_campus_bar_follows_vins(tmp, run):
+    """The campus bar: equal to LINS alone passes where VINS stayed off ("no worse"), fails where it
+    switched on ("below")."""
+    d = os.path.join(run, "runs", "campus")
+    ev = json.load(open(os.path.join(d, "lins", "eval.json")))
+    keep = {m: (open(os.path.join(d, m, "eval.json")).read(), open(os.path.join(d, m, "slam.json")).read())
+            for m in ("lins_vins",)}
+    write(os.path.join(d, "lins_vins", "eval.json"), json.dumps(ev))  # equal to the bit
+    sl = json.loads(keep["lins_vins"][1])
+    for active, want, text in ((0.0, "PASS", "no worse than LINS alone"), (0.05, "FAIL", "VINS on for 5.0 %")):
+        sl["fusion"]["vins_active_fraction"] = active
+        write(os.path.join(d, "lins_vins", "slam.json"), json.dumps(sl))
+        page, bars = run_report(run, os.path.join(tmp, f"report_{active}"))
+        bar = {b["id"]: b for b in bars}["campus_mean_below_lins"]
+        assert verdict(page, "campus_mean_below_lins") == want and text in bar["bar"], (active, bar)
+    write(os.path.join(d, "lins_vins", "eval.json"), keep["lins_vins"][0])
+    write(os.path.join(d, "lins_vins", "slam.json"), keep["lins_vins"][1])
+
+
 def main():
     with tempfile.TemporaryDirectory(prefix="report-test-") as tmp:
         check_readers(tmp)
@@ -190,6 +209,7 @@ def main():
         assert verdict(page, "corridor_rel_third") == "PASS"  # 4.0 <= 30/3
         assert verdict(page, "court_ate_half") == "PASS"  # 1.5 <= 4/2
         assert verdict(page, "campus_mean_0p8") == "PASS" and verdict(page, "campus_mean_below_lins") == "PASS"
+        check_campus_bar_follows_vins(tmp, run)
         assert verdict(page, "campus_map_5cm") == "PASS"  # 0.04 m
         assert verdict(page, "campus_rate_30hz") == "PASS"  # 1000 / 5.31 ms
         # The virtual foot: offset 0.5 m/s^2 on one acc axis -> per-axis RMSE 0.5/sqrt(3) over all axes.

@@ -552,8 +552,17 @@ def evaluate_bars(runs):
     mv, ml = metric(runs, "campus", "lins_vins", "mean_position_error_m"), metric(runs, "campus", "lins", "mean_position_error_m")
     add("campus_mean_0p8", "campus: mean position error with VINS ≤ 0.8 m", mv, 0.8, le, "m",
         "" if mv is not None else why_missing(runs, "campus", "lins_vins"))
-    add("campus_mean_below_lins", "campus: mean position error with VINS < LINS alone", mv, ml, lt, "m",
-        "" if mv is not None and ml is not None else why_missing(runs, "campus", "lins_vins" if mv is None else "lins"))
+    # Where VINS switched on, the run must beat LINS alone; where it stayed off (the fusion as the
+    # paper describes it: LINS alone), it is LINS alone and must be no worse (issue 24).
+    fusion = (runs.get("campus", {}).get("lins_vins", {}).get("slam") or {}).get("fusion") or {}
+    active = fusion.get("vins_active_fraction")
+    missing = "" if mv is not None and ml is not None else why_missing(runs, "campus", "lins_vins" if mv is None else "lins")
+    if isinstance(active, (int, float)) and active == 0:
+        add("campus_mean_below_lins", "campus: mean position error with VINS no worse than LINS alone (VINS stayed off)",
+            mv, ml, le, "m", missing)
+    else:
+        on = f" (VINS on for {100 * active:.1f} % of the scans)" if isinstance(active, (int, float)) else ""
+        add("campus_mean_below_lins", "campus: mean position error with VINS < LINS alone" + on, mv, ml, lt, "m", missing)
     rv = metric(runs, "campus", "lins_vins", "map_rmse_m")
     add("campus_map_5cm", "campus: map RMSE with VINS ≤ 5 cm", rv, 0.05, le, "m",
         "" if rv is not None else why_missing(runs, "campus", "lins_vins"))
