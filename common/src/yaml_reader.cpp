@@ -31,7 +31,15 @@ YamlMap YamlMap::LoadString(const std::string& text, const std::string& name) {
 }
 
 std::string YamlMap::KeyPath(const std::string& key) const {
+  if (key.empty()) return path_;  // the map itself
   return path_.empty() ? key : path_ + "." + key;
+}
+
+void YamlMap::FailIfInvalid(const std::string& why) const {
+  if (why.empty()) return;
+  const auto colon = why.find(": ");
+  if (colon == std::string::npos) Fail("", why);
+  Fail(why.substr(0, colon), why.substr(colon + 2));
 }
 
 void YamlMap::Fail(const std::string& key, const std::string& problem) const {

@@ -2,6 +2,7 @@
 // training-time model's output (eval mode) after a save/load round trip.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -56,7 +57,11 @@ TEST_P(ResNetGruExport, ScriptReproducesModelAfterSaveLoad) {
   meta.gait = "walk";
   meta.window = 40;
   meta.rate_hz = 200;
-  const std::string path = std::string(VINS_BINARY_DIR) + "/resnet_gru_export_test.pt";
+  // One file per variant: ctest runs the variants side by side (-j), and one shared path raced
+  // (a variant read the file another had just removed).
+  std::string variant = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::replace(variant.begin(), variant.end(), '/', '_');
+  const std::string path = std::string(VINS_BINARY_DIR) + "/resnet_gru_export_test_" + variant + ".pt";
   vm::ExportResNetGru(model, meta, path);
   torch::jit::ExtraFilesMap extra{{vm::kMetadataFile, ""}};
   torch::jit::Module loaded = torch::jit::load(path, c10::nullopt, extra);

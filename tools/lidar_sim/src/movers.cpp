@@ -25,6 +25,7 @@ Movers::Movers(std::vector<Mover> movers) : movers_(std::move(movers)) {
     std::vector<double> c{0.0};
     for (std::size_t k = 1; k < m.path_w.size(); ++k) c.push_back(c.back() + (m.path_w[k] - m.path_w[k - 1]).norm());
     cum_.push_back(std::move(c));
+    person_.push_back(m.shape == "person");
   }
 }
 
@@ -54,7 +55,7 @@ bool Movers::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tau
     const Mover& m = movers_[i];
     double heading = 0;
     const Eigen::Vector3d c = Position(i, tau, &heading);
-    if (m.shape == "person") {  // vertical cylinder: side and top
+    if (person_[i]) {  // vertical cylinder: side and top
       const double r = 0.5 * m.size_m.x(), h = m.size_m.z();
       const double ox = o.x() - c.x(), oy = o.y() - c.y();
       const double A = d.x() * d.x() + d.y() * d.y();

@@ -37,6 +37,7 @@ ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& 
     yaml_text = ss.str();
   }
   ScenarioConfig c;
+  c.profile_override = profile_override;
   root.Read("name", c.name);
   root.Read("seed", c.seed);
   if (!root.Has("scene")) root.Fail("scene", "required key is missing");
@@ -88,8 +89,7 @@ ScenarioConfig LoadScenario(const std::string& path, Scene& scene, std::string& 
     m.Read("z0_m", mv.z0_m);
     ReadVec3(m, "size_m", mv.size_m);
     m.Finish();
-    const std::string why = mv.Validate();
-    if (!why.empty()) m.Fail(why.substr(0, why.find(':')), why.substr(why.find(':') + 2));
+    m.FailIfInvalid(mv.Validate());
     c.movers.push_back(mv);
   }
   root.Finish();
@@ -140,7 +140,6 @@ ScenarioRunResult RunSequenceScenario(const std::string& scenario_path, const st
   Scene scene;
   std::string text;
   ScenarioConfig cfg = LoadScenario(scenario_path, scene, text, profile_override);
-  cfg.profile_override = profile_override;
   if (seed) cfg.seed = *seed;
   const auto t_start = std::chrono::steady_clock::now();
   Sequence seq = SimulateSequence(cfg, scene);

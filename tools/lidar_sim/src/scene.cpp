@@ -427,6 +427,12 @@ void Scene::Build() {
 
 bool Scene::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max,
                  double& s) const {
+  int index;
+  return Nearest(o, d, s_min, s_max, s, index);
+}
+
+bool Scene::Nearest(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max,
+                    double& s, int& index) const {
   VINS_CHECK(built_, "Scene::Build() must be called after the last Add()");
   if (nodes_.empty()) return false;
   const Eigen::Vector3d inv_d = d.cwiseInverse();
@@ -443,6 +449,7 @@ bool Scene::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_mi
         double t;
         if (prims_[order_[n.first + i]]->Intersect(o, d, s_min, best, t)) {
           best = t;
+          index = order_[n.first + i];
           hit = true;
         }
       }
@@ -503,27 +510,9 @@ bool Scene::CastBeam(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double 
   double from = s_min;
   for (int guard = 0; guard < 64; ++guard) {
     double t;
-    if (!Cast(o, d, from, limit, t)) break;
-    const Primitive* hit = nullptr;  // which surface: the one at t (re-found: Cast returns s only)
-    const Eigen::Vector3d inv_d = d.cwiseInverse();
-    int stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0 && !hit) {
-      const Node& n = nodes_[stack[--top]];
-      if (!n.box.Hit(o, inv_d, t + 1e-9)) continue;
-      if (n.left >= 0) {
-        stack[top++] = n.left;
-        stack[top++] = n.right;
-        continue;
-      }
-      for (int i = 0; i < n.count && !hit; ++i) {
-        const Primitive& p = *prims_[order_[n.first + i]];
-        double u;
-        if (!p.IsVolume() && p.Intersect(o, d, from, t + 1e-9, u) && std::abs(u - t) < 1e-9) hit = &p;
-      }
-    }
-    const Material& m = hit ? hit->material() : Material{};
+    int index;
+    if (!Nearest(o, d, from, limit, t, index)) break;
+    const Material& m = prims_[static_cast<std::size_t>(index)]->material();
     if (m.return_probability >= 1.0 || uni(rng) < m.return_probability) {
       s = t;
       return true;

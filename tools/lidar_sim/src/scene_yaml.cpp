@@ -105,8 +105,7 @@ Material ParseMaterial(YamlMap& m, const std::string& type) {
   mm.Read("return_probability", mat.return_probability);
   mm.Read("transmits", mat.transmits);
   mm.Finish();
-  const std::string why = mat.Validate();
-  if (!why.empty()) mm.Fail(why.substr(0, why.find(':')), why.substr(why.find(':') + 2));
+  mm.FailIfInvalid(mat.Validate());
   return mat;
 }
 

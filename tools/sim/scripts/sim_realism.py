@@ -216,8 +216,8 @@ def band_pass(x, rate_hz, lo, hi):
     x = np.asarray(x, float)
     n = len(x)
     tt = np.arange(n)
-    x = x - np.polyval(np.polyfit(tt, x, 1), tt[:, None]) if x.ndim == 1 else \
-        x - np.stack([np.polyval(np.polyfit(tt, x[:, j], 1), tt) for j in range(x.shape[1])], 1)
+    slope, offset = np.polyfit(tt, x, 1)  # column-wise for a 2-D x
+    x = x - (np.multiply.outer(tt, slope) + offset)
     X = np.fft.rfft(x, axis=0)
     f = np.fft.rfftfreq(n, 1.0 / rate_hz)
     X[(f < lo) | (f >= hi)] = 0

@@ -81,11 +81,7 @@ TorsoVibrationParams ParseTorsoVibration(YamlMap m, TorsoVibrationParams v) {
   m.Read("grid_rate_hz", v.grid_rate_hz);
   m.Finish();
   std::string why;
-  if (!v.IsValid(&why)) {
-    const auto colon = why.find(':');
-    const std::string key = colon == std::string::npos ? "" : why.substr(0, colon);
-    throw InputError(m.file(), m.KeyPath(key), colon == std::string::npos ? why : why.substr(colon + 2));
-  }
+  if (!v.IsValid(&why)) m.FailIfInvalid(why);
   return v;
 }
 
@@ -216,6 +212,8 @@ std::vector<Eigen::Vector2d> GenerateWaypoints(double length_m, const SessionGen
 }  // namespace
 
 namespace {
+SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth);
+
 // A profile file as the base of what reads it: its own profile first, then its sections.
 SimConfig LoadProfile(const std::string& path, const SimConfig& base, int depth) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "profile", "file not found");
@@ -236,6 +234,8 @@ SimConfig ParseSimConfig(YamlMap& root, const std::string& profile_override) {
   return ParseSimSections(root, LoadProfile(profile_override, defaults, 0));
 }
 
+namespace {
+// The scenario's (or profile's) own profile first, then its sections over it.
 SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth) {
   SimConfig c = base;
   std::string profile;
@@ -250,7 +250,6 @@ SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth) {
   return ParseSimSections(root, c);
 }
 
-namespace {
 SimConfig ParseSimSections(YamlMap& root, SimConfig c) {
   c.robot = ParseRobot(root.Child("robot"), c.robot);
   c.motion = ParseMotion(root.Child("motion"), c.motion);

@@ -42,7 +42,7 @@ bool TorsoVibrationParams::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!(grid_rate_hz >= 100 && grid_rate_hz <= 5000)) return fail("grid_rate_hz must be in [100, 5000]");
+  if (!(grid_rate_hz >= 100 && grid_rate_hz <= 5000)) return fail("grid_rate_hz: must be in [100, 5000]");
   for (size_t i = 0; i < bands.size(); ++i) {
     const VibrationBand& b = bands[i];
     const std::string w = "bands[" + std::to_string(i) + "]";
@@ -60,10 +60,10 @@ bool TorsoVibrationParams::IsValid(std::string* why) const {
     }
   }
   if (!(burst_floor >= 0 && burst_peak >= 0 && burst_floor + burst_peak > 0))
-    return fail("burst_floor and burst_peak must be >= 0, not both 0");
-  if (!(burst_delay_s >= 0 && burst_delay_s < 0.2)) return fail("burst_delay_s must be in [0, 0.2)");
-  if (!(burst_width_s > 0.002 && burst_width_s < 0.2)) return fail("burst_width_s must be in (0.002, 0.2)");
-  if (!(burst_log_std >= 0 && burst_log_std < 1.5)) return fail("burst_log_std must be in [0, 1.5)");
+    return fail("burst_floor: burst_floor and burst_peak must be >= 0, not both 0");
+  if (!(burst_delay_s >= 0 && burst_delay_s < 0.2)) return fail("burst_delay_s: must be in [0, 0.2)");
+  if (!(burst_width_s > 0.002 && burst_width_s < 0.2)) return fail("burst_width_s: must be in (0.002, 0.2)");
+  if (!(burst_log_std >= 0 && burst_log_std < 1.5)) return fail("burst_log_std: must be in [0, 1.5)");
   return true;
 }
 

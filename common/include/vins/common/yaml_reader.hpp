@@ -48,6 +48,9 @@ class YamlMap {
   /// This map's key path ("optimizer", "torso.noise"), or "config" for the top level.
   std::string SectionName() const { return path_.empty() ? std::string("config") : path_; }
   [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;
+  /// A config struct's Validate() result, "field: problem" (or "" when valid): Fail(field, problem),
+  /// the field taken relative to this map.
+  void FailIfInvalid(const std::string& why) const;
   const YAML::Node& node() const { return node_; }
 
  private:

@@ -34,6 +34,7 @@ class Movers {
  private:
   std::vector<Mover> movers_;
   std::vector<std::vector<double>> cum_;  // arc length at each path point
+  std::vector<char> person_;              // shape == "person" (a cylinder), else a box
 };
 
 }  // namespace vins::lidar_sim

@@ -120,6 +120,9 @@ class Scene {
     int first = 0, count = 0;   ///< leaf: range in order_
   };
   int BuildNode(int first, int count);
+  /// Cast's nearest surface hit, with the index of the primitive it is on.
+  bool Nearest(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_min, double s_max, double& s,
+               int& index) const;
   std::vector<std::unique_ptr<Primitive>> prims_;
   std::vector<Aabb> bounds_;
   std::vector<int> order_;

@@ -49,8 +49,6 @@ struct Scenario {
 /// (configs/sim/profiles/). A profile may name a profile of its own.
 /// `profile_override` (a path) replaces the scenario's own `profile` (vins_simulate --profile).
 SimConfig ParseSimConfig(YamlMap& root, const std::string& profile_override = "");
-/// The same over a given base (what the profile chain has read so far).
-SimConfig ParseSimConfigOver(YamlMap& root, const SimConfig& base, int depth);
 /// Reads one route (waypoints, ground_z0_m, still_start_s, still_end_s, schedule).
 Route ParseRoute(YamlMap& m, const GaitTable& gaits);
 /// Expands a generator into sessions (deterministic for the seed).
